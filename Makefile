@@ -1,0 +1,29 @@
+# The README's two commands: `make book` and `make test`.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+
+.PHONY: book test lab clean
+
+$(STAMP): pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e ".[test,book]"
+	touch $@
+
+# Every notebook executed (see _config.yml); a cell error or any Sphinx warning fails the build.
+book: $(STAMP)
+	rm -rf _build/html _build/.doctrees
+	$(VENV)/bin/jupyter-book build . --warningiserror --nitpick --keep-going
+
+# All tests, including the book build (above) and the headless-Chromium check of its pages.
+test: book
+	$(PY) -m pytest -q
+
+lab: $(STAMP)
+	$(PY) -m pip install -q jupyterlab
+	$(VENV)/bin/jupyter lab notebooks
+
+clean:
+	rm -rf _build

@@ -1,0 +1,19 @@
+"""pilsencube: optical attitude determination for the PilsenCUBE picosatellite.
+
+Re-derives J. Karel's 2013 master thesis (University of West Bohemia) in Python: radiation
+sources, detector models, the forward model ``simulate``, and the thesis's numbers in
+``reproduce``.
+"""
+from .geometry import FACE_NORMALS, azel_to_vector, incidence_angles_deg, vector_to_azel
+from .scene import Readings, Scene, simulate
+
+__all__ = [
+    "FACE_NORMALS",
+    "azel_to_vector",
+    "vector_to_azel",
+    "incidence_angles_deg",
+    "Scene",
+    "Readings",
+    "simulate",
+]
+__version__ = "0.1.0"

@@ -1,0 +1,371 @@
+"""The three detectors on every face: EPD-365 (UV), BPW 21 (visible), TPS 230 (IR thermopile).
+
+Each is a :class:`Detector`: spectral response, angular response, area and the datasheet facts the
+curves were built from (Karel 2013, ch. 3 and appendix B). The spectral curves are constructions,
+not digitised datasheet plots: each docstring says how and what it assumes.
+"""
+from dataclasses import dataclass, field
+from functools import lru_cache
+from typing import Callable, Mapping
+
+import numpy as np
+from scipy.interpolate import PchipInterpolator
+
+from . import thesis_data as td
+from .constants import SPACE_TEMPERATURE_K, ZERO_CELSIUS_K
+from .spectra import integrate_spectrum, planck_radiance
+
+
+@dataclass(frozen=True)
+class Detector:
+    """A radiation detector on a face of the cube.
+
+    Attributes
+    ----------
+    name : str
+    kind : {"photodiode", "thermopile"}
+    area_m2 : float
+        Active (photodiode) or sensitive (thermopile) area, m^2.
+    spectral_response : callable
+        wavelength_m -> responsivity in A/W (photodiode) or filter transmittance (thermopile).
+    angular_response : callable
+        cosine of the angle of incidence -> relative sensitivity to a collimated beam, 1 at normal
+        incidence, 0 at and beyond 90 deg.
+    datasheet : mapping
+        The datasheet facts (SI units) the curves were built from.
+    """
+
+    name: str
+    kind: str
+    area_m2: float
+    spectral_response: Callable[[np.ndarray], np.ndarray]
+    angular_response: Callable[[np.ndarray], np.ndarray]
+    datasheet: Mapping = field(default_factory=dict)
+
+    def relative_sensitivity(self, incidence_deg):
+        """Angular response at ``incidence_deg`` (degrees from the face normal)."""
+        return self.angular_response(np.cos(np.radians(np.asarray(incidence_deg, dtype=float))))
+
+    def band_response(self, wavelength_m, spectral_irradiance):
+        """integral of response(lambda) * E(lambda) d lambda: A/m^2 (photodiode), W/m^2 (thermopile)."""
+        return integrate_spectrum(wavelength_m, self.spectral_response(np.asarray(wavelength_m)) * spectral_irradiance)
+
+
+def cosine_power_response(half_sensitivity_deg):
+    """Angular response cos(theta)^n with n set so that it is 0.5 at ``half_sensitivity_deg``.
+
+    Used for the photodiodes, whose datasheets give one point of the curve: a cos^n law is the usual
+    form for a chip behind a window (the cosine of projection times the window's falloff).
+    """
+    exponent = np.log(0.5) / np.log(np.cos(np.radians(half_sensitivity_deg)))
+
+    def response(cos_incidence):
+        c = np.clip(np.asarray(cos_incidence, dtype=float), 0.0, 1.0)
+        return c**exponent
+
+    response.exponent = exponent
+    return response
+
+
+def thesis_tps_sensitivity(angle_deg):
+    """The TPS angular sensitivity of scripts D.2-D.4: pchip through the thesis's 11 points."""
+    return _tps_pchip()(np.asarray(angle_deg, dtype=float))
+
+
+@lru_cache(maxsize=1)
+def _tps_pchip():
+    return PchipInterpolator(td.TPS_CURVE_ANGLE_DEG, td.TPS_CURVE_SENSITIVITY, extrapolate=False)
+
+
+def _tps_angular_response(cos_incidence):
+    c = np.clip(np.asarray(cos_incidence, dtype=float), 0.0, 1.0)
+    return np.nan_to_num(_tps_pchip()(np.degrees(np.arccos(c))))
+
+
+def _skewed_peak(peak_m, peak_value, left_m, right_m, left_level, exponent):
+    """peak_value * exp(-(|lambda - peak| / w)^p), w set by where the curve falls to ``left_level``."""
+    scale = np.log(1.0 / left_level) ** (1.0 / exponent)
+    w_left, w_right = (peak_m - left_m) / scale, (right_m - peak_m) / scale
+
+    def response(wavelength_m):
+        lam = np.asarray(wavelength_m, dtype=float)
+        w = np.where(lam < peak_m, w_left, w_right)
+        return peak_value * np.exp(-(np.abs(lam - peak_m) / w) ** exponent)
+
+    return response
+
+
+def _epd_exponent():
+    # 1 % points at 245 and 400 nm, 50 % full width 85 nm: with one exponent p for both sides,
+    # (ln 2 / ln 100)^(1/p) * (400 - 245) = 85.
+    return np.log(np.log(2) / np.log(100)) / np.log(85.0 / 155.0)
+
+
+EPD365 = Detector(
+    name="EPD-365-0-1.4",
+    kind="photodiode",
+    area_m2=1.2e-6,
+    spectral_response=_skewed_peak(365e-9, 0.07, 245e-9, 400e-9, 0.01, _epd_exponent()),
+    angular_response=cosine_power_response(50.0),
+    datasheet={"peak_m": 365e-9, "peak_A_W": 0.07, "range_1pct_m": (245e-9, 400e-9), "fwhm_m": 85e-9,
+               "acceptance_50pct_deg": 50.0, "shunt_ohm": (150e9, 200e9), "nep_W_rtHz": 1.8e-14,
+               "capacitance_F": 250e-12},
+)
+"""EPD-365 (Epigap, GaP Schottky + UG-11). Spectral response: a peak of 0.07 A/W at 365 nm with
+generalised-Gaussian flanks exp(-(|d|/w)^p), one exponent p (~3.2) for both sides, widths set so the
+curve is 1 % at 245 and 400 nm and its 50 % width is 85 nm (the three datasheet facts). Angular
+response cos^n, 50 % at the 50 deg acceptance angle."""
+
+BPW21 = Detector(
+    name="BPW 21",
+    kind="photodiode",
+    area_m2=7.34e-6,
+    spectral_response=_skewed_peak(550e-9, 0.34, 350e-9, 820e-9, 0.10, 2.0),
+    angular_response=cosine_power_response(55.0),
+    datasheet={"peak_m": 550e-9, "peak_A_W": 0.34, "range_10pct_m": (350e-9, 820e-9), "half_angle_deg": 55.0,
+               "area_thesis_m2": 7.5e-6, "nep_W_rtHz": 7.2e-14, "capacitance_F": 580e-12, "voc_V_1000lx": 0.4},
+)
+"""BPW 21 (Siemens/Osram, V(lambda)-adapted Si). Spectral response: 0.34 A/W at 550 nm, Gaussian flanks
+set to 10 % at 350 and 820 nm (the datasheet's range); no 50 % points are given, so the Gaussian
+shape is the assumption. Area 7.34 mm^2 (datasheet; the thesis uses 7.5). Angular response cos^n,
+50 % at the +-55 deg half angle."""
+
+
+def _tps_filter(wavelength_m):
+    """Long-pass filter: logistic cut-on, 5 % at 5.5 um and < 0.5 % below 5 um, plateau 0.80
+    (datasheet: > 77 % over 7.5-13.5 um); assumed roll-off at 16 um (silicon multiphonon
+    absorption; the datasheet's curve is not legible in the seed)."""
+    um = np.asarray(wavelength_m, dtype=float) * 1e6
+    with np.errstate(over="ignore"):
+        return 0.80 / (1.0 + np.exp(-(um - 6.04) / 0.2)) / (1.0 + np.exp((um - 16.0) / 0.5))
+
+
+TPS230 = Detector(
+    name="TPS 230",
+    kind="thermopile",
+    area_m2=0.2e-6,
+    spectral_response=_tps_filter,
+    angular_response=_tps_angular_response,
+    datasheet={"responsivity_V_W": 42.0, "noise_V_rtHz": 40e-9, "fov_50pct_deg": 82.0,
+               "resistance_ohm": (85e3, 135e3), "time_constant_s": 15e-3, "cut_on_m": 5.5e-6,
+               "table_object_C": td.TPS230_TABLE_OBJECT_C, "table_output_V": td.TPS230_TABLE_OUTPUT_V},
+)
+"""TPS 230 (PerkinElmer thermopile, 5.5 um long-pass). Spectral response: the filter transmittance
+of :func:`_tps_filter` (the absorber is taken as black). Angular response: the thesis's pchip curve
+(scripts D.2-D.4), 0.5 at 40 deg, consistent with the datasheet's 82 deg FOV at 50 %."""
+
+DETECTORS = {"epd": EPD365, "bpw": BPW21, "tps": TPS230}
+
+
+# ---------------------------------------------------------------- photocurrents, eq. (3.1)/(3.2)
+
+def photocurrent_A(detector, wavelength_m, spectral_irradiance, incidence_deg=0.0):
+    """Photocurrent of a collimated beam, Karel 2013 eq. (3.1).
+
+    Parameters
+    ----------
+    detector : Detector
+        A photodiode.
+    wavelength_m, spectral_irradiance : array_like
+        The beam's spectrum, W m^-2 m^-1 on a surface normal to it.
+    incidence_deg : array_like
+        Angle from the face normal, deg.
+
+    Returns
+    -------
+    ndarray
+        I = S_rel(phi) * A * integral E(lambda) S(lambda) d lambda, A.
+    """
+    if detector.kind != "photodiode":
+        raise ValueError(f"detector must be a photodiode, got {detector.kind} {detector.name!r}")
+    return detector.relative_sensitivity(incidence_deg) * detector.area_m2 * detector.band_response(wavelength_m, spectral_irradiance)
+
+
+def thesis_current_A(detector, source, incidence_deg):
+    """Table C.1's current at any angle: pchip between its 5 deg rows (the ``model="thesis"`` path).
+
+    Parameters
+    ----------
+    detector : {"EPD", "BPW"}
+    source : {"sun", "albedo"}
+    incidence_deg : array_like
+        For "sun", the Sun's angle from the face normal; for "albedo", the face's angle from nadir.
+        Values past 90 deg return 0 for the Sun (the table ends at 0 A) and NaN for albedo, which
+        the caller continues (see :func:`pilsencube.scene.simulate`).
+
+    Returns
+    -------
+    ndarray, A
+    """
+    key = (str(detector).upper(), str(source).lower())
+    if key not in td.C1_CURRENT_A:
+        raise ValueError(f"no Table C.1 column for detector={detector!r}, source={source!r}")
+    interp = _c1_pchip(key)
+    angle = np.asarray(incidence_deg, dtype=float)
+    value = interp(np.clip(angle, 0.0, 90.0))
+    if key[1] == "sun":
+        return np.where(angle >= 90.0, 0.0, value)
+    return np.where(angle > 90.0, np.nan, value)
+
+
+@lru_cache(maxsize=None)
+def _c1_pchip(key):
+    return PchipInterpolator(td.C1_ANGLE_DEG, td.C1_CURRENT_A[key])
+
+
+# ---------------------------------------------------------------- thermopile: thesis scripts D.2-D.4
+
+def script_d2_earth_face_on_C():
+    """Script D.2 run literally: the Earth seen face-on by the TPS, deg C (thesis: 13.91).
+
+    Sensitivity sampled at 2.5 deg steps from 2.5 to 90 deg (``pos + i*5`` on a 0.5 deg grid,
+    MATLAB 1-based), each sample counted twice (both sides); the first 27 (to 67.5 deg) see the
+    Earth at 288.15 K, the rest space at 3 K; the 0 deg sample adds weight 1 to the Earth.
+    """
+    grid = np.arange(-90.0, 90.0001, 0.5)
+    sens = thesis_tps_sensitivity(grid)
+    pos = int(np.argmax(sens))
+    samples = sens[pos + 5 * np.arange(1, 37)]
+    earth, space, total = 2 * samples[:27].sum(), 2 * samples[27:].sum(), 2 * samples.sum()
+    return td.D2_EARTH_K * (1 + earth) / (1 + total) + td.SCRIPT_SPACE_K * space / (1 + total) - ZERO_CELSIUS_K
+
+
+def _d3_space_weight():
+    grid = np.arange(-90.0, 90.0001, 0.5)
+    return 2 * thesis_tps_sensitivity(grid)[:180].sum()
+
+
+def script_d3_sun_face_on_C():
+    """Script D.3 run literally: the Sun (5780 K, weight 1) seen face-on, deg C (thesis: -234.13)."""
+    weight = _d3_space_weight()
+    return td.D3_SUN_K / (1 + weight) + td.SCRIPT_SPACE_K * weight / (1 + weight) - ZERO_CELSIUS_K
+
+
+@lru_cache(maxsize=1)
+def script_d4_curve_C():
+    """Script D.4 run literally: apparent TPS temperature vs the face's angle from nadir.
+
+    Returns
+    -------
+    angle_deg : ndarray, shape (360,)
+        0, 1, ..., 359 deg (``H(i)`` of the script is the angle ``i - 1``).
+    temperature_C : ndarray, shape (360,)
+        The Earth spans 136 deg (288 K) on a 360-sample ring of 3 K; the pchip sensitivity (1 deg
+        steps) is slid round it and normalised by its sum; the script subtracts 273 (not 273.15).
+    """
+    sens = thesis_tps_sensitivity(np.arange(-90.0, 91.0))
+    kernel = np.concatenate([np.zeros(89), sens, np.zeros(90)])
+    ring = np.concatenate([np.full(112, td.SCRIPT_SPACE_K), np.full(136, td.D4_EARTH_K), np.full(112, td.SCRIPT_SPACE_K)])
+    shifts = np.arange(1, 361)
+    index = (np.arange(360)[None, :] - shifts[:, None]) % 360
+    temperature = kernel[index] @ ring / sens.sum() - 273.0
+    temperature.setflags(write=False)
+    return np.arange(360.0), temperature
+
+
+def thesis_tps_temperature_C(earth_angle_deg, sun_angle_deg=None):
+    """The thesis's TPS model (eq. 3.3): apparent temperature, deg C.
+
+    Parameters
+    ----------
+    earth_angle_deg : array_like
+        Angle between the face normal and nadir, deg in [0, 180]; linear between D.4's 1 deg samples.
+    sun_angle_deg : array_like, optional
+        Sun's angle from the face normal, deg; omit (or NaN) when the Sun is hidden. The Sun adds
+        D.3's weighting: (5780 K - 3 K) * s(angle) / (1 + sum of D.3's space weights).
+
+    Returns
+    -------
+    ndarray
+    """
+    angles, curve = script_d4_curve_C()
+    theta = np.asarray(earth_angle_deg, dtype=float)
+    temperature = np.interp(theta, angles, curve)
+    if sun_angle_deg is not None:
+        sun = np.nan_to_num(thesis_tps_sensitivity(np.asarray(sun_angle_deg, dtype=float)))
+        temperature = temperature + (td.D3_SUN_K - td.SCRIPT_SPACE_K) * sun / (1 + _d3_space_weight())
+    return temperature
+
+
+# ---------------------------------------------------------------- thermopile: radiometric model
+
+_TPS_WAVELENGTH_M = np.geomspace(3e-6, 200e-6, 1500)
+_TPS_TEMPERATURE_K = np.arange(1.0, 2001.0, 1.0)
+
+
+@lru_cache(maxsize=1)
+def _tps_band_radiance_table():
+    """integral tau(lambda) B(lambda, T) d lambda on a 1 K grid, W m^-2 sr^-1."""
+    tau = TPS230.spectral_response(_TPS_WAVELENGTH_M)
+    radiance = planck_radiance(_TPS_WAVELENGTH_M[None, :], _TPS_TEMPERATURE_K[:, None])
+    table = np.trapezoid(tau * radiance, _TPS_WAVELENGTH_M, axis=-1)
+    table.setflags(write=False)
+    return table
+
+
+def tps_band_radiance(temperature_K):
+    """Filtered blackbody radiance seen by the TPS, integral tau B(T) d lambda, W m^-2 sr^-1."""
+    t = np.asarray(temperature_K, dtype=float)
+    if np.any(t < _TPS_TEMPERATURE_K[0]) or np.any(t > _TPS_TEMPERATURE_K[-1]) or not np.all(np.isfinite(t)):
+        raise ValueError("temperature_K must be within 1-2000 K")
+    return np.interp(t, _TPS_TEMPERATURE_K, _tps_band_radiance_table())
+
+
+@lru_cache(maxsize=1)
+def tps_weighted_solid_angle_sr():
+    """integral over the hemisphere of the angular response, sr: the étendue per unit area of a full field."""
+    c = np.linspace(0.0, 1.0, 20001)
+    return 2 * np.pi * np.trapezoid(TPS230.angular_response(c), c)
+
+
+@lru_cache(maxsize=None)
+def tps_calibration(sensor_temperature_K=298.15):
+    """Fit of the radiometric model to the datasheet's output table (Table 4, sensor at 25 deg C).
+
+    The model's output for a full-field blackbody at T is
+    ``V(T) = k * S_v * A * Omega_w * (L_tau(T) - L_tau(T_sensor))`` with S_v = 42 V/W; ``k`` (one number,
+    least squares over the table) absorbs what the datasheet does not give: the absorber's
+    emissivity, the window's throughput, the FOV the table was measured with.
+
+    Returns
+    -------
+    dict
+        ``gain`` k, ``volts_per_radiance`` k S_v A Omega_w (V per W m^-2 sr^-1), ``max_abs_residual_V``.
+    """
+    if sensor_temperature_K != 298.15:
+        raise ValueError("the datasheet table is for a sensor at 25 deg C (298.15 K)")
+    base = (TPS230.datasheet["responsivity_V_W"] * TPS230.area_m2 * tps_weighted_solid_angle_sr()
+            * (tps_band_radiance(td.TPS230_TABLE_OBJECT_C + ZERO_CELSIUS_K) - tps_band_radiance(sensor_temperature_K)))
+    gain = float(base @ td.TPS230_TABLE_OUTPUT_V / (base @ base))
+    return {
+        "gain": gain,
+        "volts_per_radiance": gain * TPS230.datasheet["responsivity_V_W"] * TPS230.area_m2 * tps_weighted_solid_angle_sr(),
+        "max_abs_residual_V": float(np.max(np.abs(gain * base - td.TPS230_TABLE_OUTPUT_V))),
+    }
+
+
+def tps_output_V(weighted_band_radiance, sensor_temperature_K=298.15):
+    """Thermopile output for a scene, V.
+
+    Parameters
+    ----------
+    weighted_band_radiance : array_like
+        The scene's filtered radiance averaged with the angular response over the hemisphere,
+        ``(1/Omega_w) integral g(theta) integral tau L d lambda d Omega``, W m^-2 sr^-1.
+    """
+    cal = tps_calibration(sensor_temperature_K)
+    return cal["volts_per_radiance"] * (np.asarray(weighted_band_radiance) - tps_band_radiance(sensor_temperature_K))
+
+
+def tps_apparent_temperature_C(output_V, sensor_temperature_K=298.15):
+    """Invert the calibrated output curve: the full-field blackbody temperature giving ``output_V``, deg C.
+
+    Within the datasheet's table (-20...120 deg C) this reproduces its values within the fit's
+    residual; outside, the same radiometric curve continues it (down to 1 K).
+    """
+    cal = tps_calibration(sensor_temperature_K)
+    target = np.asarray(output_V, dtype=float) / cal["volts_per_radiance"] + tps_band_radiance(sensor_temperature_K)
+    table = _tps_band_radiance_table()
+    if np.any(target > table[-1]):
+        raise ValueError("output_V above the 2000 K end of the calibration")
+    return np.interp(target, table, _TPS_TEMPERATURE_K) - ZERO_CELSIUS_K

@@ -1,0 +1,217 @@
+"""The Earth seen from the cube: angular size, view factors, albedo and infrared, eclipse.
+
+Two albedo models sit side by side (Karel 2013, eq. 3.2):
+
+* the thesis's: a current that depends on one angle only (Table C.1's albedo column, in
+  :mod:`pilsencube.detectors`), as if the whole visible Earth were uniformly lit;
+* the physical one here: the visible spherical cap, each point a Lambertian reflector of albedo
+  ``a`` lit by the Sun at its own solar zenith angle, integrated numerically against the
+  detector's angular response. The terminator and the night side come out of the geometry.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from .constants import EARTH_RADIUS_M
+from .geometry import FACE_NORMALS
+
+
+def _altitude_m(altitude_km):
+    alt = np.asarray(altitude_km, dtype=float)
+    if not np.all(np.isfinite(alt)) or np.any(alt <= 0):
+        raise ValueError("altitude_km must be finite and > 0")
+    return alt * 1e3
+
+
+def angular_radius_rad(altitude_km):
+    """Angular radius of the Earth's disk seen from ``altitude_km``: asin(R / (R + h)), rad."""
+    return np.arcsin(EARTH_RADIUS_M / (EARTH_RADIUS_M + _altitude_m(altitude_km)))
+
+
+def angular_radius_deg(altitude_km):
+    """Angular radius of the Earth's disk, degrees (the thesis's ~65 deg half-span at LEO)."""
+    return np.degrees(angular_radius_rad(altitude_km))
+
+
+def plate_sphere_view_factor(incidence_deg, altitude_km):
+    """View factor from a small flat plate to the Earth (a sphere), full and partial visibility.
+
+    Parameters
+    ----------
+    incidence_deg : array_like
+        Angle between the plate's outward normal and the direction to the Earth's centre, deg.
+    altitude_km : array_like
+        Altitude above the surface, km. Broadcast.
+
+    Returns
+    -------
+    ndarray
+        F in [0, 1/H^2], H = (R + h) / R. For full visibility (the plate's plane misses the sphere,
+        ``theta <= acos(1/H)``) F = cos(theta) / H^2; for partial visibility the closed form of
+        Howell's catalogue (differential plane element to sphere, plane intersecting the sphere);
+        0 beyond ``theta = pi/2 + rho``.
+
+    References
+    ----------
+    J. R. Howell, *A Catalog of Radiation Heat Transfer Configuration Factors*, factor B-?:
+    "differential planar element to sphere". Checked against a direct integration over the
+    visible cap in the tests.
+    """
+    theta = np.radians(np.asarray(incidence_deg, dtype=float))
+    h_ratio = (EARTH_RADIUS_M + _altitude_m(altitude_km)) / EARTH_RADIUS_M
+    theta, h_ratio = np.broadcast_arrays(theta, h_ratio)
+    full = np.cos(theta) / h_ratio**2
+    root = np.sqrt(h_ratio**2 - 1.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        sin_t = np.sin(theta)
+        partial = (
+            0.5
+            - np.arcsin(np.clip(root / (h_ratio * sin_t), -1, 1)) / np.pi
+            + (
+                np.cos(theta) * np.arccos(np.clip(-root * np.cos(theta) / sin_t, -1, 1))
+                - root * np.sqrt(np.clip(1.0 - h_ratio**2 * np.cos(theta) ** 2, 0, None))
+            )
+            / (np.pi * h_ratio**2)
+        )
+    rho = np.arcsin(1.0 / h_ratio)
+    return np.where(theta <= np.pi / 2 - rho, full, np.where(theta < np.pi / 2 + rho, partial, 0.0))
+
+
+def in_eclipse(sun, nadir, altitude_km):
+    """True where the Sun (a point) is hidden behind the Earth's disk.
+
+    Parameters
+    ----------
+    sun, nadir : array_like, shape (..., 3)
+        Unit vectors from the cube to the Sun and to the Earth's centre (any common frame).
+    altitude_km : array_like, shape (...)
+
+    Returns
+    -------
+    ndarray of bool, shape (...)
+    """
+    cos_sep = np.sum(np.asarray(sun) * np.asarray(nadir), axis=-1)
+    return cos_sep > np.cos(angular_radius_rad(altitude_km))
+
+
+@dataclass(frozen=True)
+class CapQuadrature:
+    """Quadrature nodes over the visible Earth cap of a batch of scenes.
+
+    Attributes
+    ----------
+    directions : ndarray, shape (..., M, 3)
+        Unit vectors from the cube to the nodes, in the scenes' frame.
+    weights_sr : ndarray, shape (..., M)
+        Solid angle of each node, sr; they sum to the cap's solid angle 2 pi (1 - cos rho).
+    cos_solar_zenith : ndarray, shape (..., M)
+        Cosine of the Sun's zenith angle at the ground point of each node (negative: night).
+    """
+
+    directions: np.ndarray
+    weights_sr: np.ndarray
+    cos_solar_zenith: np.ndarray
+
+
+def cap_quadrature(sun, nadir, altitude_km, n_radial=12, n_azimuth=24):
+    """Nodes and weights over the visible spherical cap, for every scene of a batch at once.
+
+    The cap is parametrised by mu = cos(eta), eta the angle from nadir (Gauss-Legendre in mu on
+    [cos rho, 1]) and by the azimuth psi around nadir (midpoint rule), psi measured from the Sun's
+    projection, so the nodes turn with the scene: the result is exactly equivariant under
+    rotations of the scene. Where the Sun is (anti)parallel to nadir any perpendicular is used.
+
+    Parameters
+    ----------
+    sun, nadir : ndarray, shape (..., 3)
+        Unit vectors to the Sun and to the Earth's centre.
+    altitude_km : ndarray, shape (...)
+    n_radial, n_azimuth : int
+        Nodes in mu and in psi.
+
+    Returns
+    -------
+    CapQuadrature
+    """
+    sun, nadir = np.broadcast_arrays(np.asarray(sun, float), np.asarray(nadir, float))
+    rho = angular_radius_rad(altitude_km)[..., None]  # (..., 1)
+    h_ratio = 1.0 / np.sin(rho)
+    up = -nadir
+    cos_sun_zenith = np.sum(sun * up, axis=-1, keepdims=True)
+    x_axis = sun - cos_sun_zenith * up
+    x_norm = np.linalg.norm(x_axis, axis=-1, keepdims=True)
+    fallback_axis = np.eye(3)[np.argmin(np.abs(up), axis=-1)]
+    fallback = fallback_axis - np.sum(fallback_axis * up, axis=-1, keepdims=True) * up
+    use_sun = x_norm > 1e-9
+    x_axis = np.where(use_sun, x_axis / np.where(use_sun, x_norm, 1.0), fallback / np.linalg.norm(fallback, axis=-1, keepdims=True))
+    y_axis = np.cross(up, x_axis)
+    sin_sun_zenith = np.sum(sun * x_axis, axis=-1, keepdims=True)
+
+    gl_x, gl_w = np.polynomial.legendre.leggauss(n_radial)
+    psi = (np.arange(n_azimuth) + 0.5) * (2 * np.pi / n_azimuth)
+    cos_rho = np.cos(rho)
+    mu = cos_rho + (1 - cos_rho) * (gl_x + 1) / 2  # (..., n_radial): cos of the angle from nadir
+    sin_eta = np.sqrt(1 - mu**2)
+    # Earth central angle between the sub-cube point and the ground point seen at eta.
+    central = np.arcsin(np.clip(h_ratio * sin_eta, -1, 1)) - np.arccos(mu)
+    batch = mu.shape[:-1]
+    nodes = n_radial * n_azimuth
+    # Direction of node (eta, psi): sin(eta) cos(psi) x + sin(eta) sin(psi) y + cos(eta) nadir.
+    coef = np.empty(batch + (n_radial, n_azimuth, 3))
+    coef[..., 0] = sin_eta[..., None] * np.cos(psi)
+    coef[..., 1] = sin_eta[..., None] * np.sin(psi)
+    coef[..., 2] = mu[..., None]
+    basis = np.stack([x_axis, y_axis, nadir], axis=-2)  # (..., 3, 3)
+    directions = coef.reshape(batch + (nodes, 3)) @ basis
+    weights = np.broadcast_to(((1 - cos_rho) / 2 * gl_w)[..., None] * (2 * np.pi / n_azimuth), batch + (n_radial, n_azimuth))
+    cos_sz = (np.sin(central)[..., None] * np.cos(psi)) * sin_sun_zenith[..., None] + np.cos(central)[..., None] * cos_sun_zenith[..., None]
+    return CapQuadrature(directions, weights.reshape(batch + (nodes,)), cos_sz.reshape(batch + (nodes,)))
+
+
+def response_table(angular_responses, size=2048):
+    """Tabulate angular responses on ``size + 1`` equally spaced cosines of incidence in [0, 1].
+
+    Returns
+    -------
+    ndarray of float32, shape (size + 1, len(angular_responses))
+        Row ``i`` holds the responses at cos = i / size; :func:`face_kernels` looks up the nearest
+        row. For the package's responses the lookup is within 1e-3 of the peak response, inside the
+        quadrature's own error; float32 keeps the table in the processor's first-level cache.
+    """
+    cosines = np.linspace(0.0, 1.0, size + 1)
+    table = np.stack([np.asarray(g(cosines), dtype=float) for g in angular_responses], axis=-1)
+    table[0] = 0.0  # grazing and behind the face: no response
+    table = table.astype(np.float32)
+    table.setflags(write=False)
+    return table
+
+
+def face_kernels(cap, table, radiance_weights):
+    """Integrate weighted radiance over the cap against each face's angular response.
+
+    Parameters
+    ----------
+    cap : CapQuadrature
+    table : ndarray, shape (K + 1, D)
+        Angular responses from :func:`response_table`.
+    radiance_weights : sequence of ndarray, shape (..., M)
+        Relative radiance of each node, one array per quantity to integrate.
+
+    Returns
+    -------
+    ndarray, shape (D, len(radiance_weights), ..., 6)
+        ``sum_nodes w_sr * weight * g(n_face . d)``, sr. With g = cos and weight 1 this is pi times
+        the plate-to-sphere view factor.
+    """
+    size = table.shape[0] - 1
+    batch, nodes = cap.weights_sr.shape[:-1], cap.weights_sr.shape[-1]
+    weights = np.stack([cap.weights_sr * rw for rw in radiance_weights], axis=-2).astype(np.float32)
+    # Nearest table row of every node's incidence cosine on every face, done in place.
+    scaled = cap.directions.reshape(-1, 3) @ (FACE_NORMALS.T * size)
+    np.maximum(scaled, 0.0, out=scaled)
+    scaled += 0.5
+    index = scaled.astype(np.int32).reshape(batch + (nodes, 6))
+    response = np.take(table, index, axis=0)  # (..., M, 6, D)
+    sums = weights @ response.reshape(batch + (nodes, -1))  # (..., W, 6 * D)
+    sums = sums.reshape(batch + (weights.shape[-2], 6, table.shape[1])).astype(float)
+    return np.moveaxis(sums, [-1, -3], [0, 1])

@@ -1,0 +1,150 @@
+"""Body frame, face normals, azimuth/elevation and the cube's symmetries.
+
+The frame follows the thesis (Karel 2013, sec. 5.3 and fig. 5.3): face 1 faces the observer and
+carries ``[az, el] = [0, 0]``; azimuth grows from face 1 towards face 2; face 5 is the top
+(el = +90 deg), face 6 the bottom. As a right-handed frame: face 1 = +X, 2 = +Y, 3 = -X, 4 = -Y,
+5 = +Z, 6 = -Z, with ``az = atan2(y, x)`` and ``el = asin(z)``.
+"""
+from itertools import permutations, product
+
+import numpy as np
+
+#: (6, 3) outward unit normals, rows = faces 1..6.
+FACE_NORMALS = np.array(
+    [[1, 0, 0], [0, 1, 0], [-1, 0, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], dtype=float
+)
+FACE_NORMALS.setflags(write=False)
+
+
+def as_unit_vectors(v, name="v"):
+    """Validate and normalise an array of 3-vectors.
+
+    Parameters
+    ----------
+    v : array_like, shape (..., 3)
+        Direction vectors, any non-zero length.
+    name : str
+        Argument name used in error messages.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        Unit vectors.
+
+    Raises
+    ------
+    ValueError
+        If the last axis is not of length 3, or a vector is non-finite or of zero length.
+    """
+    arr = np.asarray(v, dtype=float)
+    if arr.ndim == 0 or arr.shape[-1] != 3:
+        raise ValueError(f"{name} must have shape (..., 3), got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} contains NaN or infinite values")
+    norm = np.linalg.norm(arr, axis=-1, keepdims=True)
+    if np.any(norm == 0):
+        raise ValueError(f"{name} contains a zero-length vector")
+    return arr / norm
+
+
+def azel_to_vector(az_deg, el_deg):
+    """Unit vector in the body frame for azimuth and elevation.
+
+    Parameters
+    ----------
+    az_deg, el_deg : array_like
+        Azimuth (from face 1 towards face 2) and elevation (towards face 5), degrees. Broadcast.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        Unit vectors.
+    """
+    az = np.radians(np.asarray(az_deg, dtype=float))
+    el = np.radians(np.asarray(el_deg, dtype=float))
+    if not (np.all(np.isfinite(az)) and np.all(np.isfinite(el))):
+        raise ValueError("az_deg and el_deg must be finite")
+    cos_el = np.cos(el)
+    return np.stack(np.broadcast_arrays(cos_el * np.cos(az), cos_el * np.sin(az), np.sin(el)), axis=-1)
+
+
+def vector_to_azel(v):
+    """Azimuth and elevation of body-frame directions.
+
+    Parameters
+    ----------
+    v : array_like, shape (..., 3)
+        Non-zero direction vectors.
+
+    Returns
+    -------
+    az_deg : ndarray, in [0, 360)
+    el_deg : ndarray, in [-90, 90]
+    """
+    u = as_unit_vectors(v)
+    az = np.degrees(np.arctan2(u[..., 1], u[..., 0])) % 360.0
+    el = np.degrees(np.arcsin(np.clip(u[..., 2], -1.0, 1.0)))
+    return az, el
+
+
+def incidence_cosines(v):
+    """Cosine of the angle between each face normal and direction(s) ``v``.
+
+    Parameters
+    ----------
+    v : array_like, shape (..., 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 6)
+        ``n_i . v_hat`` for faces 1..6 (negative: the direction is behind the face).
+    """
+    return as_unit_vectors(v) @ FACE_NORMALS.T
+
+
+def incidence_angles_deg(v):
+    """Angle of incidence from each face normal, degrees in [0, 180], shape (..., 6)."""
+    return np.degrees(np.arccos(np.clip(incidence_cosines(v), -1.0, 1.0)))
+
+
+def cube_rotations():
+    """The 24 proper rotations that map the cube onto itself.
+
+    Returns
+    -------
+    ndarray, shape (24, 3, 3)
+        Signed permutation matrices with determinant +1; the identity first.
+    """
+    mats = []
+    for perm in permutations(range(3)):
+        for signs in product((1.0, -1.0), repeat=3):
+            m = np.zeros((3, 3))
+            m[range(3), perm] = signs
+            if np.linalg.det(m) > 0:
+                mats.append(m)
+    mats.sort(key=lambda m: -np.trace(m))
+    return np.array(mats)
+
+
+def face_permutation(rotation):
+    """Where each face goes under a cube rotation.
+
+    Parameters
+    ----------
+    rotation : array_like, shape (3, 3)
+        One of :func:`cube_rotations`.
+
+    Returns
+    -------
+    ndarray of int, shape (6,)
+        ``perm[j] = i`` (0-based) when ``rotation @ n_j = n_i``. If every scene vector is rotated
+        by ``rotation``, face ``perm[j]`` then reads what face ``j`` read before.
+    """
+    r = np.asarray(rotation, dtype=float)
+    if r.shape != (3, 3):
+        raise ValueError(f"rotation must have shape (3, 3), got {r.shape}")
+    images = FACE_NORMALS @ r.T
+    match = np.isclose(images @ FACE_NORMALS.T, 1.0)
+    if not np.all(match.sum(axis=1) == 1):
+        raise ValueError("rotation is not a symmetry of the cube")
+    return np.argmax(match, axis=1)

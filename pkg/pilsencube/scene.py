@@ -1,0 +1,220 @@
+"""Scenes, readings and the forward model ``simulate`` (Karel 2013, ch. 3 and 5.2).
+
+A :class:`Scene` says where the Sun and the Earth are seen from the cube (body frame); ``simulate``
+turns a batch of scenes into the 18 readings of each: EPD and BPW photocurrents (A) and the TPS's
+apparent temperature (deg C) on faces 1..6.
+"""
+from dataclasses import dataclass, fields
+from functools import lru_cache
+
+import numpy as np
+
+from . import detectors as det
+from .constants import DEFAULT_ALTITUDE_KM, EARTH_ALBEDO, EARTH_TEMPERATURE_K, SPACE_TEMPERATURE_K
+from .earth import cap_quadrature, face_kernels, in_eclipse, plate_sphere_view_factor, response_table
+from .geometry import FACE_NORMALS, as_unit_vectors
+from .spectra import am0_spectrum
+
+MODELS = ("physical", "thesis")
+#: Scenes per block inside ``simulate(model="physical")``: bounds memory, not a loop over samples.
+BLOCK = 1024
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Where the Sun and the Earth are, seen from the cube, for a batch of any shape.
+
+    Parameters
+    ----------
+    sun : array_like, shape (..., 3)
+        Direction to the Sun in the body frame (normalised here).
+    nadir : array_like, shape (..., 3)
+        Direction to the Earth's centre in the body frame (normalised here).
+    altitude_km : array_like, shape (...), default 600
+        Altitude above the mean Earth radius, km (> 0).
+    albedo : array_like, default 0.30
+        Lambertian albedo of the Earth, in [0, 1] (physical model only; the thesis's column has 0.3 built in).
+    earth_temperature_K : array_like, default 288
+        Blackbody temperature of the Earth's emission (physical model; the thesis's D.4 uses 288 K).
+
+    All fields are broadcast to the batch shape ``scene.shape``.
+    """
+
+    sun: np.ndarray
+    nadir: np.ndarray
+    altitude_km: np.ndarray = DEFAULT_ALTITUDE_KM
+    albedo: np.ndarray = EARTH_ALBEDO
+    earth_temperature_K: np.ndarray = EARTH_TEMPERATURE_K
+
+    def __post_init__(self):
+        sun = as_unit_vectors(self.sun, "sun")
+        nadir = as_unit_vectors(self.nadir, "nadir")
+        scalars = {f: np.asarray(getattr(self, f), dtype=float) for f in ("altitude_km", "albedo", "earth_temperature_K")}
+        for name, value in scalars.items():
+            if not np.all(np.isfinite(value)):
+                raise ValueError(f"{name} must be finite")
+        if np.any(scalars["altitude_km"] <= 0):
+            raise ValueError("altitude_km must be > 0")
+        if np.any((scalars["albedo"] < 0) | (scalars["albedo"] > 1)):
+            raise ValueError("albedo must be within [0, 1]")
+        if np.any((scalars["earth_temperature_K"] < 1) | (scalars["earth_temperature_K"] > 2000)):
+            raise ValueError("earth_temperature_K must be within 1-2000 K")
+        try:
+            shape = np.broadcast_shapes(sun.shape[:-1], nadir.shape[:-1], *(v.shape for v in scalars.values()))
+        except ValueError:
+            raise ValueError(
+                f"sun {sun.shape}, nadir {nadir.shape} and the scalar fields do not broadcast to one batch shape"
+            ) from None
+        object.__setattr__(self, "sun", np.broadcast_to(sun, shape + (3,)))
+        object.__setattr__(self, "nadir", np.broadcast_to(nadir, shape + (3,)))
+        for name, value in scalars.items():
+            object.__setattr__(self, name, np.broadcast_to(value, shape))
+
+    @property
+    def shape(self):
+        """Batch shape."""
+        return self.altitude_km.shape
+
+    @property
+    def eclipsed(self):
+        """True where the Sun is behind the Earth's disk."""
+        return in_eclipse(self.sun, self.nadir, self.altitude_km)
+
+    def reshape(self, *shape):
+        """The same scenes with another batch shape."""
+        return Scene(**{f.name: getattr(self, f.name).reshape(shape + getattr(self, f.name).shape[len(self.shape):])
+                        for f in fields(self)})
+
+
+@dataclass(frozen=True)
+class Readings:
+    """The 18 readings of a batch of scenes (telemetry, a table or :func:`simulate`).
+
+    Parameters
+    ----------
+    epd_A, bpw_A : array_like, shape (..., 6)
+        EPD-365 and BPW 21 photocurrents of faces 1..6, A.
+    tps_C : array_like, shape (..., 6)
+        TPS 230 apparent temperature of faces 1..6, deg C.
+    """
+
+    epd_A: np.ndarray
+    bpw_A: np.ndarray
+    tps_C: np.ndarray
+
+    def __post_init__(self):
+        shape = None
+        for f in fields(self):
+            value = np.asarray(getattr(self, f.name), dtype=float)
+            if value.ndim == 0 or value.shape[-1] != 6:
+                raise ValueError(f"{f.name} must have shape (..., 6), got {value.shape}")
+            if not np.all(np.isfinite(value)):
+                raise ValueError(f"{f.name} contains NaN or infinite values")
+            if shape is not None and value.shape != shape:
+                raise ValueError(f"{f.name} has shape {value.shape}, expected {shape} like the others")
+            shape = value.shape
+            object.__setattr__(self, f.name, value)
+
+    @property
+    def shape(self):
+        """Batch shape (without the face axis)."""
+        return self.epd_A.shape[:-1]
+
+
+def simulate(scene, model="physical", noise=None, rng=None):
+    """The 18 detector readings of every scene of a batch.
+
+    Parameters
+    ----------
+    scene : Scene
+    model : {"physical", "thesis"}
+        ``"thesis"``: Table C.1 (pchip between its 5 deg rows) for the photodiodes, the Sun's column by
+        its angle of incidence and the albedo column by the face's angle from nadir, applied in full
+        whenever the point below the cube is in daylight; past 90 deg the Sun gives 0 and the albedo
+        column continues as Table C.1's 90 deg value times F(theta)/F(90 deg), F the plate-to-sphere
+        view factor, reaching 0 at 90 deg + the Earth's angular radius. The TPS follows script D.4
+        plus D.3's weighting for the Sun (:func:`pilsencube.detectors.thesis_tps_temperature_C`).
+        ``"physical"``: the AM0 spectrum through each detector's spectral and angular response;
+        albedo integrated over the sunlit part of the visible cap (Lambertian); the TPS's filtered
+        radiant power from the Earth (blackbody), space, the Sun and the albedo, minus its own
+        emission at 25 deg C, through the calibrated output curve back to an apparent temperature.
+    noise : None
+        Ideal readings. Realistic electronics arrive with the noise chapter.
+    rng : numpy.random.Generator, optional
+        Reserved for ``noise``.
+
+    Returns
+    -------
+    Readings
+        Arrays of shape ``scene.shape + (6,)``.
+    """
+    if not isinstance(scene, Scene):
+        raise ValueError(f"scene must be a pilsencube.Scene, got {type(scene).__name__}")
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    if noise is not None:
+        raise NotImplementedError("noise: only ideal readings (noise=None) are implemented so far")
+    if model == "thesis":
+        return _simulate_thesis(scene)
+    flat = scene.reshape(-1)
+    parts = [_simulate_physical(_slice(flat, start)) for start in range(0, max(flat.shape[0], 1), BLOCK)]
+    out = {name: np.concatenate([getattr(p, name) for p in parts]).reshape(scene.shape + (6,)) for name in ("epd_A", "bpw_A", "tps_C")}
+    return Readings(**out)
+
+
+def _slice(flat, start):
+    return Scene(**{f.name: getattr(flat, f.name)[start:start + BLOCK] for f in fields(flat)})
+
+
+def _simulate_thesis(scene):
+    cos_sun = scene.sun @ FACE_NORMALS.T
+    cos_nadir = scene.nadir @ FACE_NORMALS.T
+    sun_deg = np.degrees(np.arccos(np.clip(cos_sun, -1, 1)))
+    nadir_deg = np.degrees(np.arccos(np.clip(cos_nadir, -1, 1)))
+    lit = ~scene.eclipsed[..., None]
+    daylight_below = (np.sum(scene.sun * -scene.nadir, axis=-1) > 0)[..., None]
+    alt = scene.altitude_km[..., None]
+    continuation = plate_sphere_view_factor(nadir_deg, alt) / plate_sphere_view_factor(90.0, alt)
+    currents = {}
+    for name in ("EPD", "BPW"):
+        albedo = det.thesis_current_A(name, "albedo", nadir_deg)
+        albedo = np.where(nadir_deg > 90.0, det.thesis_current_A(name, "albedo", 90.0) * continuation, albedo)
+        currents[name] = lit * det.thesis_current_A(name, "sun", sun_deg) + daylight_below * albedo
+    tps = det.thesis_tps_temperature_C(nadir_deg, np.where(lit, sun_deg, np.nan))
+    return Readings(epd_A=currents["EPD"], bpw_A=currents["BPW"], tps_C=tps)
+
+
+@lru_cache(maxsize=1)
+def _solar_band_responses():
+    """integral response * E_AM0: A/m^2 for the photodiodes, W/m^2 (filtered) for the TPS."""
+    lam, irradiance = am0_spectrum()
+    return {key: float(d.band_response(lam, irradiance)) for key, d in det.DETECTORS.items()}
+
+
+@lru_cache(maxsize=1)
+def _response_table():
+    return response_table([det.EPD365.angular_response, det.BPW21.angular_response, det.TPS230.angular_response])
+
+
+def _simulate_physical(scene):
+    sun_band = _solar_band_responses()
+    lit = ~scene.eclipsed[..., None]
+    cos_sun = scene.sun @ FACE_NORMALS.T
+    cap = cap_quadrature(scene.sun, scene.nadir, scene.altitude_km, n_radial=8, n_azimuth=16)
+    detectors = (det.EPD365, det.BPW21, det.TPS230)
+    # (detector, [albedo, Earth view], ..., 6): Lambertian albedo radiance a E cos(sz) / pi per node.
+    kernels = face_kernels(cap, _response_table(),
+                           [np.clip(cap.cos_solar_zenith, 0.0, None), np.ones_like(cap.weights_sr)])
+    albedo_over_pi = scene.albedo[..., None] / np.pi
+    out = {}
+    for i, (key, d) in enumerate(zip(("epd", "bpw"), detectors[:2])):
+        out[key] = d.area_m2 * sun_band[key] * (lit * d.angular_response(cos_sun) + albedo_over_pi * kernels[i, 0])
+    omega = det.tps_weighted_solid_angle_sr()
+    earth_view = kernels[2, 1]
+    radiance = (
+        sun_band["tps"] * (lit * det.TPS230.angular_response(cos_sun) + albedo_over_pi * kernels[2, 0])
+        + det.tps_band_radiance(scene.earth_temperature_K)[..., None] * earth_view
+        + det.tps_band_radiance(SPACE_TEMPERATURE_K) * (omega - earth_view)
+    ) / omega
+    tps = det.tps_apparent_temperature_C(det.tps_output_V(radiance))
+    return Readings(epd_A=out["epd"], bpw_A=out["bpw"], tps_C=tps)

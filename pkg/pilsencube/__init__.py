@@ -6,6 +6,7 @@ sources, detector models, the forward model ``simulate``, and the thesis's numbe
 """
 from .geometry import FACE_NORMALS, azel_to_vector, incidence_angles_deg, vector_to_azel
 from .scene import Readings, Scene, simulate
+from .reproduce import reproduce
 
 __all__ = [
     "FACE_NORMALS",
@@ -15,5 +16,6 @@ __all__ = [
     "Scene",
     "Readings",
     "simulate",
+    "reproduce",
 ]
 __version__ = "0.1.0"

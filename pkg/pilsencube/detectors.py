@@ -43,8 +43,9 @@ class Detector:
     datasheet: Mapping = field(default_factory=dict)
 
     def relative_sensitivity(self, incidence_deg):
-        """Angular response at ``incidence_deg`` (degrees from the face normal)."""
-        return self.angular_response(np.cos(np.radians(np.asarray(incidence_deg, dtype=float))))
+        """Angular response at ``incidence_deg`` (degrees from the face normal); 0 from 90 deg on."""
+        angle = np.asarray(incidence_deg, dtype=float)
+        return np.where(angle >= 90.0, 0.0, self.angular_response(np.cos(np.radians(angle))))
 
     def band_response(self, wavelength_m, spectral_irradiance):
         """integral of response(lambda) * E(lambda) d lambda: A/m^2 (photodiode), W/m^2 (thermopile)."""
@@ -157,6 +158,14 @@ of :func:`_tps_filter` (the absorber is taken as black). Angular response: the t
 DETECTORS = {"epd": EPD365, "bpw": BPW21, "tps": TPS230}
 
 
+def relative_sensitivity_of(name, incidence_deg):
+    """Datasheet angular response of detector ``"EPD"``, ``"BPW"`` or ``"TPS"`` at ``incidence_deg``."""
+    key = str(name).lower()
+    if key not in DETECTORS:
+        raise ValueError(f"unknown detector {name!r}; expected one of EPD, BPW, TPS")
+    return DETECTORS[key].relative_sensitivity(incidence_deg)
+
+
 # ---------------------------------------------------------------- photocurrents, eq. (3.1)/(3.2)
 
 def photocurrent_A(detector, wavelength_m, spectral_irradiance, incidence_deg=0.0):
@@ -252,6 +261,8 @@ def script_d4_curve_C():
     temperature_C : ndarray, shape (360,)
         The Earth spans 136 deg (288 K) on a 360-sample ring of 3 K; the pchip sensitivity (1 deg
         steps) is slid round it and normalised by its sum; the script subtracts 273 (not 273.15).
+        The curve is symmetric about -0.5 deg, not 0 (136 Earth samples against a 181-sample
+        kernel), so ``H(0) = H(359)``: a half-degree offset the thesis's thresholds inherit.
     """
     sens = thesis_tps_sensitivity(np.arange(-90.0, 91.0))
     kernel = np.concatenate([np.zeros(89), sens, np.zeros(90)])

@@ -66,11 +66,12 @@ def wien_peak_wavelength_m(temperature_K):
     return WIEN_B_M_K / _check_positive("temperature_K", temperature_K)
 
 
-def blackbody_fraction_below(wavelength_m, temperature_K, terms=60):
+def blackbody_fraction_below(wavelength_m, temperature_K):
     """Fraction of a blackbody's total exitance emitted below ``wavelength_m``.
 
-    Uses the exact series F(x) = 1 - 15/pi^4 sum_n e^{-n x}/n (x^3 + 3x^2/n + 6x/n^2 + 6/n^3)
-    with x = hc / (lambda k T); 60 terms converge to machine precision for every x > 0.05.
+    With x = hc / (lambda k T): for x >= 1 the series F = 15/pi^4 sum_n e^{-n x}/n (x^3 + 3x^2/n +
+    6x/n^2 + 6/n^3) (30 terms); its complement 1 - F = 15/pi^4 x^3 (1/3 - x/8 + x^2/60 -
+    x^4/5040 + x^6/272160 - x^8/13305600) for x < 1. Both better than 1e-9.
 
     Parameters
     ----------
@@ -82,9 +83,11 @@ def blackbody_fraction_below(wavelength_m, temperature_K, terms=60):
     ndarray, in [0, 1]
     """
     x = _C2 / (_check_positive("wavelength_m", wavelength_m) * _check_positive("temperature_K", temperature_K))
-    n = np.arange(1, terms + 1).reshape((-1,) + (1,) * np.ndim(x))
-    series = np.exp(-n * x) / n * (x**3 + 3 * x**2 / n + 6 * x / n**2 + 6 / n**3)
-    return 1.0 - 15.0 / np.pi**4 * series.sum(axis=0)
+    n = np.arange(1, 31).reshape((-1,) + (1,) * np.ndim(x))
+    xs = np.maximum(x, 1.0)  # the exponential series only where it converges fast
+    large = 15.0 / np.pi**4 * (np.exp(-n * xs) / n * (xs**3 + 3 * xs**2 / n + 6 * xs / n**2 + 6 / n**3)).sum(axis=0)
+    small = 1.0 - 15.0 / np.pi**4 * x**3 * (1 / 3 - x / 8 + x**2 / 60 - x**4 / 5040 + x**6 / 272160 - x**8 / 13305600)
+    return np.where(x >= 1.0, large, small)
 
 
 def blackbody_band_exitance(lower_m, upper_m, temperature_K):

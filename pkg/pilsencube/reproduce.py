@@ -1,0 +1,103 @@
+"""Every number of the thesis next to the package's value (Karel 2013; see the book's reproduction page)."""
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from . import detectors as det
+from . import thesis_data as td
+from .scene import Scene, simulate
+
+#: Relative difference above which a record must carry a note saying why.
+NOTE_THRESHOLD = 0.05
+
+_C1_NOTES = {
+    "sun": "Table C.1's Sun column falls off with the TPS's angular curve (0.5 at 40 deg, 0.05 at 60 deg); "
+    "the package uses each photodiode's datasheet response (EPD 0.5 at 50 deg, BPW 0.5 at 55 deg). See errata.",
+    "albedo": "Table C.1 scales the Sun's current by 0.3 and a mean sensitivity S_mean; the package integrates a "
+    "Lambertian cap (albedo 0.30, 600 km, Sun at the zenith below the cube) against the datasheet angular response.",
+}
+
+
+@dataclass(frozen=True)
+class Record:
+    """One thesis number next to the package's value."""
+
+    name: str
+    thesis: float
+    value: float
+    unit: str
+    rel_error: float
+    note: str = ""
+
+    def as_dict(self):
+        return asdict(self)
+
+
+def _rel_error(value, thesis):
+    if thesis == 0:
+        return 0.0 if value == 0 else float("nan")
+    return float((value - thesis) / abs(thesis))
+
+
+def _record(name, thesis, value, unit, note_if_off=""):
+    thesis, value = float(thesis), float(value)
+    err = _rel_error(value, thesis)
+    note = note_if_off if not (abs(err) <= NOTE_THRESHOLD) else ""
+    return Record(name, thesis, value, unit, err, note)
+
+
+def c1_physical_currents_A(altitude_km=600.0):
+    """The physical model's Table C.1: face 1's currents at 0, 5, ..., 90 deg.
+
+    Sun columns: the Sun at that angle from face 1's normal, no Earth albedo on face 1 (nadir
+    behind the face). Albedo columns: nadir at that angle from face 1's normal, the Sun at the
+    zenith of the point below the cube (the thesis's fully lit Earth), Sun hidden from face 1.
+
+    Returns
+    -------
+    dict
+        ``(detector, source) -> ndarray`` of 19 currents, A.
+    """
+    theta = np.radians(td.C1_ANGLE_DEG)
+    toward = np.stack([np.cos(theta), np.zeros_like(theta), np.sin(theta)], axis=-1)
+    toward[np.abs(toward) < 1e-12] = 0.0  # cos(90 deg) exactly 0, not 6e-17
+    sun_case = simulate(Scene(sun=toward, nadir=[-1.0, 0.0, 0.0], altitude_km=altitude_km))
+    albedo_case = simulate(Scene(sun=-toward, nadir=toward, altitude_km=altitude_km))
+    # In the albedo case the Sun is behind face 1 (angle 180 - theta >= 90 deg): face 1 reads albedo only.
+    return {
+        ("EPD", "sun"): sun_case.epd_A[:, 0],
+        ("BPW", "sun"): sun_case.bpw_A[:, 0],
+        ("EPD", "albedo"): albedo_case.epd_A[:, 0],
+        ("BPW", "albedo"): albedo_case.bpw_A[:, 0],
+    }
+
+
+def reproduce():
+    """All of the thesis's numbers the package recomputes, with the package's value.
+
+    Returns
+    -------
+    list of Record
+        ``C.1/<EPD|BPW> <sun|albedo>/<angle>`` (physical model vs Table C.1), ``D.2/...`` and
+        ``D.3/...`` (scripts run literally), ``D.4/<angle>`` (the ``kvatps`` thresholds from script
+        D.4). A note explains every record more than 5 % off.
+    """
+    records = []
+    physical = c1_physical_currents_A()
+    for (name, source), thesis_column in td.C1_CURRENT_A.items():
+        for angle, thesis, value in zip(td.C1_ANGLE_DEG, thesis_column, physical[(name, source)]):
+            records.append(_record(f"C.1/{name} {source}/{angle:.0f}", thesis, value, "A", _C1_NOTES[source]))
+    records.append(_record("D.2/TPS Earth face-on", td.D2_EARTH_FACE_ON_C, det.script_d2_earth_face_on_C(), "degC"))
+    records.append(_record("D.3/TPS Sun face-on", td.D3_SUN_FACE_ON_C, det.script_d3_sun_face_on_C(), "degC"))
+    angles, curve = det.script_d4_curve_C()
+    for k, thesis in enumerate(td.KVATPS_THRESHOLDS_C):
+        records.append(_record(f"D.4/{5 * k}", thesis, curve[5 * k], "degC"))
+    return records
+
+
+def format_table(records):
+    """Plain-text table of records (the CLI's output)."""
+    lines = [f"{'name':34s} {'thesis':>12s} {'package':>12s} {'unit':5s} {'rel.err':>9s}  note"]
+    for r in records:
+        lines.append(f"{r.name:34s} {r.thesis:12.5g} {r.value:12.5g} {r.unit:5s} {r.rel_error:9.2%}  {r.note}")
+    return "\n".join(lines)

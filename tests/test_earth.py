@@ -1,0 +1,80 @@
+import numpy as np
+import pytest
+
+from pilsencube import earth
+from pilsencube.constants import EARTH_RADIUS_M
+from pilsencube.geometry import FACE_NORMALS
+from conftest import random_unit_vectors
+
+
+def test_angular_radius():
+    assert earth.angular_radius_deg(600.0) == pytest.approx(np.degrees(np.arcsin(6371 / 6971)))
+    # The thesis's ~130 deg Earth span corresponds to ~2 * 65 deg: about 600-700 km.
+    assert 125 < 2 * earth.angular_radius_deg(600.0) < 135
+    assert np.all(np.diff(earth.angular_radius_deg(np.array([200.0, 600.0, 2000.0, 36000.0]))) < 0)
+
+
+def _numerical_view_factor(incidence_deg, altitude_km, n=400):
+    """Direct integration over the visible cap with a fine grid (independent of cap_quadrature)."""
+    rho = earth.angular_radius_rad(altitude_km)
+    eta = (np.arange(n) + 0.5) * rho / n
+    psi = (np.arange(2 * n) + 0.5) * np.pi / n
+    e, p = np.meshgrid(eta, psi, indexing="ij")
+    d = np.stack([np.sin(e) * np.cos(p), np.sin(e) * np.sin(p), np.cos(e)], -1)  # nadir = +z
+    t = np.radians(incidence_deg)
+    normal = np.array([np.sin(t), 0, np.cos(t)])
+    integrand = np.clip(d @ normal, 0, None) * np.sin(e)
+    return integrand.sum() * (rho / n) * (np.pi / n) / np.pi
+
+
+@pytest.mark.parametrize("altitude", [400.0, 600.0, 1500.0])
+@pytest.mark.parametrize("angle", [0.0, 30.0, 60.0, 80.0, 90.0, 100.0, 130.0, 150.0])
+def test_view_factor_against_numerical_integration(angle, altitude):
+    assert earth.plate_sphere_view_factor(angle, altitude) == pytest.approx(_numerical_view_factor(angle, altitude), abs=2e-4)
+
+
+def test_view_factor_limits():
+    h = (EARTH_RADIUS_M + 6e5) / EARTH_RADIUS_M
+    assert earth.plate_sphere_view_factor(0.0, 600.0) == pytest.approx(1 / h**2)
+    rho = earth.angular_radius_deg(600.0)
+    assert earth.plate_sphere_view_factor(90 + rho + 0.01, 600.0) == 0
+    f = earth.plate_sphere_view_factor(np.linspace(0, 180, 721), 600.0)
+    assert np.all(np.diff(f) <= 1e-15)
+    # Continuous at the full/partial boundary.
+    edge = 90 - rho
+    assert earth.plate_sphere_view_factor(edge - 1e-6, 600.0) == pytest.approx(earth.plate_sphere_view_factor(edge + 1e-6, 600.0), abs=1e-7)
+
+
+def test_cap_quadrature_solid_angle_and_cosine_kernel(rng):
+    sun, nadir = random_unit_vectors(rng, 50), random_unit_vectors(rng, 50)
+    cap = earth.cap_quadrature(sun, nadir, np.full(50, 600.0), 24, 48)
+    rho = earth.angular_radius_rad(600.0)
+    np.testing.assert_allclose(cap.weights_sr.sum(-1), 2 * np.pi * (1 - np.cos(rho)))
+    np.testing.assert_allclose(np.linalg.norm(cap.directions, axis=-1), 1)
+    assert np.all(np.degrees(np.arccos(np.clip(np.sum(cap.directions * nadir[:, None], -1), -1, 1))) <= np.degrees(rho) + 1e-9)
+    table = earth.response_table([lambda c: c], size=8192)
+    kernel = earth.face_kernels(cap, table, [np.ones_like(cap.weights_sr)])[0, 0]
+    incidence = np.degrees(np.arccos(np.clip(nadir @ FACE_NORMALS.T, -1, 1)))
+    np.testing.assert_allclose(kernel / np.pi, earth.plate_sphere_view_factor(incidence, 600.0), atol=2e-3)
+
+
+def test_sunlit_fraction_of_ground_points():
+    # Sun at the zenith below the cube: every visible point is lit; Sun behind the Earth: none.
+    nadir = np.array([0, 0, -1.0])
+    noon = earth.cap_quadrature(np.array([0, 0, 1.0]), nadir, 600.0)
+    midnight = earth.cap_quadrature(np.array([0, 0, -1.0]), nadir, 600.0)
+    assert np.all(noon.cos_solar_zenith > 0) and np.all(midnight.cos_solar_zenith < 0)
+
+
+def test_eclipse():
+    nadir = np.array([0, 0, -1.0])
+    rho = earth.angular_radius_rad(600.0)
+    inside = np.array([np.sin(rho - 0.01), 0, -np.cos(rho - 0.01)])
+    outside = np.array([np.sin(rho + 0.01), 0, -np.cos(rho + 0.01)])
+    assert earth.in_eclipse(inside, nadir, 600.0) and not earth.in_eclipse(outside, nadir, 600.0)
+
+
+@pytest.mark.parametrize("bad", [0.0, -5.0, np.nan])
+def test_bad_altitude_raises(bad):
+    with pytest.raises(ValueError, match="altitude_km"):
+        earth.angular_radius_rad(bad)

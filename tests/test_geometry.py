@@ -1,0 +1,70 @@
+import numpy as np
+import pytest
+
+import pilsencube as pc
+from pilsencube.geometry import as_unit_vectors, cube_rotations, face_permutation, incidence_cosines
+from conftest import random_unit_vectors
+
+
+def test_face_normals_follow_the_thesis_frame():
+    # Face 1 at [az, el] = [0, 0], face 2 at az 90, 3 at 180, 4 at 270, 5 el +90, 6 el -90 (fig. 5.3).
+    az, el = pc.vector_to_azel(pc.FACE_NORMALS)
+    np.testing.assert_allclose(az[:4], [0, 90, 180, 270], atol=1e-12)
+    np.testing.assert_allclose(el, [0, 0, 0, 0, 90, -90], atol=1e-12)
+    assert not pc.FACE_NORMALS.flags.writeable
+
+
+def test_azel_round_trip(rng):
+    az = rng.uniform(0, 360, 1000)
+    el = rng.uniform(-89.9, 89.9, 1000)
+    az2, el2 = pc.vector_to_azel(pc.azel_to_vector(az, el))
+    np.testing.assert_allclose(el2, el, atol=1e-9)
+    np.testing.assert_allclose((az2 - az + 180) % 360 - 180, 0, atol=1e-9)
+    assert np.all((az2 >= 0) & (az2 < 360))
+
+
+def test_vector_round_trip(rng):
+    v = random_unit_vectors(rng, 1000) * rng.uniform(0.1, 10, (1000, 1))
+    np.testing.assert_allclose(pc.azel_to_vector(*pc.vector_to_azel(v)), as_unit_vectors(v), atol=1e-12)
+
+
+def test_azel_broadcasts():
+    assert pc.azel_to_vector(np.zeros((4, 1)), np.zeros(5)).shape == (4, 5, 3)
+
+
+def test_incidence_angles_of_face_directions():
+    np.testing.assert_allclose(np.diag(pc.incidence_angles_deg(pc.FACE_NORMALS)), 0, atol=1e-6)
+    np.testing.assert_allclose(pc.incidence_angles_deg(pc.FACE_NORMALS[0])[[1, 2]], [90, 180])
+
+
+def test_24_distinct_proper_rotations():
+    rots = cube_rotations()
+    assert rots.shape == (24, 3, 3)
+    np.testing.assert_allclose(rots[0], np.eye(3))
+    np.testing.assert_allclose(np.linalg.det(rots), 1)
+    assert len({r.tobytes() for r in rots}) == 24
+    perms = {tuple(face_permutation(r)) for r in rots}
+    assert len(perms) == 24
+
+
+def test_rotation_equivariance_of_incidence(rng):
+    v = random_unit_vectors(rng, 200)
+    for r in cube_rotations():
+        perm = face_permutation(r)
+        np.testing.assert_allclose(incidence_cosines(v @ r.T)[:, perm], incidence_cosines(v), atol=1e-12)
+
+
+def test_yaw_90_moves_face_1_to_face_2():
+    yaw = np.array([[0, -1, 0], [1, 0, 0], [0, 0, 1.0]])
+    np.testing.assert_array_equal(face_permutation(yaw), [1, 2, 3, 0, 4, 5])
+
+
+@pytest.mark.parametrize("bad", [[0, 0, 0], [np.nan, 0, 1], [1, 2], [[1, 0, np.inf]]])
+def test_bad_vectors_raise(bad):
+    with pytest.raises(ValueError, match="v"):
+        pc.vector_to_azel(bad)
+
+
+def test_not_a_cube_symmetry_raises():
+    with pytest.raises(ValueError, match="rotation"):
+        face_permutation(np.diag([1.0, 1.0, -1.0]) @ np.array([[np.cos(0.3), -np.sin(0.3), 0], [np.sin(0.3), np.cos(0.3), 0], [0, 0, 1]]))

@@ -1,0 +1,174 @@
+import numpy as np
+import pytest
+
+import pilsencube as pc
+from pilsencube import thesis_data as td
+from pilsencube.earth import angular_radius_deg
+from pilsencube.geometry import cube_rotations, face_permutation
+from conftest import random_unit_vectors
+
+MODELS = ("physical", "thesis")
+
+
+def _sun_on_face1(angles_deg, nadir=(-1.0, 0.0, 0.0)):
+    """Sun at each angle from face 1's normal in the XZ plane; by default the Earth behind face 1."""
+    t = np.radians(angles_deg)
+    sun = np.stack([np.cos(t), np.zeros_like(t), np.sin(t)], -1)
+    return pc.Scene(sun=sun, nadir=nadir)
+
+
+def test_thesis_model_follows_table_c1_for_a_sunlit_face():
+    angles = td.C1_ANGLE_DEG[:-1]  # 0-85 deg
+    r = pc.simulate(_sun_on_face1(angles), model="thesis")
+    np.testing.assert_allclose(r.epd_A[:, 0], td.C1_CURRENT_A[("EPD", "sun")][:-1], rtol=0.01)
+    np.testing.assert_allclose(r.bpw_A[:, 0], td.C1_CURRENT_A[("BPW", "sun")][:-1], rtol=0.01)
+
+
+def test_thesis_model_albedo_and_tps_follow_the_thesis():
+    angles = np.arange(0.0, 91.0, 5.0)
+    t = np.radians(angles)
+    nadir = np.stack([np.cos(t), np.zeros_like(t), np.sin(t)], -1)
+    r = pc.simulate(pc.Scene(sun=-nadir, nadir=nadir), model="thesis")  # noon below, Sun behind face 1
+    np.testing.assert_allclose(r.epd_A[:, 0], td.C1_CURRENT_A[("EPD", "albedo")], rtol=1e-9)
+    np.testing.assert_allclose(r.tps_C[:, 0], td.KVATPS_THRESHOLDS_C, atol=1e-3)
+
+
+def test_thesis_albedo_continues_to_zero_past_90():
+    angles = np.linspace(90, 179, 90)
+    t = np.radians(angles)
+    nadir = np.stack([np.cos(t), np.zeros_like(t), np.sin(t)], -1)
+    # The Sun along -Z: daylight below the cube, never on face 1.
+    r = pc.simulate(pc.Scene(sun=[0, 0, -1.0], nadir=nadir), model="thesis")
+    assert r.epd_A[0, 0] == pytest.approx(td.C1_CURRENT_A[("EPD", "albedo")][-1])
+    assert np.all(np.diff(r.epd_A[:, 0]) <= 0)
+    assert np.all(r.epd_A[angles > 90 + angular_radius_deg(600.0), 0] == 0)
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_currents_never_rise_with_incidence_and_vanish_past_90(model):
+    angles = np.linspace(0, 180, 361)
+    r = pc.simulate(_sun_on_face1(angles), model=model)
+    for current in (r.epd_A[:, 0], r.bpw_A[:, 0]):
+        assert np.all(np.diff(current) <= 1e-18)
+        assert np.all(current[angles > 90] == 0)
+        assert current[0] > 0
+
+
+def test_physical_normal_incidence_near_table_c1():
+    r = pc.simulate(_sun_on_face1([0.0]))
+    assert r.epd_A[0, 0] == pytest.approx(6.18e-6, rel=0.15)
+    assert r.bpw_A[0, 0] == pytest.approx(1.17e-3, rel=0.15)
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_readings_permute_under_cube_rotations(model, rng):
+    sun, nadir = random_unit_vectors(rng, 64), random_unit_vectors(rng, 64)
+    base = pc.simulate(pc.Scene(sun=sun, nadir=nadir), model=model)
+    for rot in cube_rotations()[1:]:
+        perm = face_permutation(rot)
+        turned = pc.simulate(pc.Scene(sun=sun @ rot.T, nadir=nadir @ rot.T), model=model)
+        for field in ("epd_A", "bpw_A"):
+            np.testing.assert_allclose(getattr(turned, field)[:, perm], getattr(base, field), rtol=1e-5, atol=1e-15)
+        np.testing.assert_allclose(turned.tps_C[:, perm], base.tps_C, atol=1e-3)
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_every_photodiode_dark_in_eclipse(model, rng):
+    nadir = random_unit_vectors(rng, 500)
+    # Sun directions inside the Earth's disk: within rho of nadir.
+    rho = np.radians(angular_radius_deg(600.0))
+    tilt = rng.uniform(0, rho * 0.999, 500)
+    perp = np.cross(nadir, random_unit_vectors(rng, 500))
+    perp /= np.linalg.norm(perp, axis=-1, keepdims=True)
+    sun = np.cos(tilt)[:, None] * nadir + np.sin(tilt)[:, None] * perp
+    scene = pc.Scene(sun=sun, nadir=nadir)
+    assert np.all(scene.eclipsed)
+    r = pc.simulate(scene, model=model)
+    assert np.all(r.epd_A == 0) and np.all(r.bpw_A == 0)
+    # The TPS still sees the Earth: the face nearest nadir (<= 54.7 deg off) reads far above space's -270 deg C.
+    assert np.all(r.tps_C.max(axis=-1) > -100)
+
+
+def test_physical_night_side_gives_no_albedo_but_earth_ir():
+    # The cube over the midnight point, Sun straight behind the Earth, face 6 looking down.
+    r = pc.simulate(pc.Scene(sun=[0, 0, -1.0], nadir=[0, 0, -1.0]))
+    assert r.bpw_A[5] == 0
+    assert 0 < r.tps_C[5] < 20
+
+
+def test_physical_terminator_halves_albedo():
+    # Sun on the horizon of the point below: about half the cap is lit.
+    noon = pc.simulate(pc.Scene(sun=[0, 0, 1.0], nadir=[0, 0, -1.0]))
+    dusk = pc.simulate(pc.Scene(sun=[1.0, 0, 0], nadir=[0, 0, -1.0]))
+    assert 0 < dusk.bpw_A[5] < 0.5 * noon.bpw_A[5]
+
+
+@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("shape", [(), (7,), (2, 3)])
+def test_any_batch_shape(model, shape, rng):
+    n = int(np.prod(shape))
+    sun = random_unit_vectors(rng, n).reshape(shape + (3,))
+    nadir = random_unit_vectors(rng, n).reshape(shape + (3,))
+    r = pc.simulate(pc.Scene(sun=sun, nadir=nadir), model=model)
+    assert r.epd_A.shape == r.bpw_A.shape == r.tps_C.shape == shape + (6,)
+    if n > 1:
+        one = pc.simulate(pc.Scene(sun=sun.reshape(-1, 3)[1], nadir=nadir.reshape(-1, 3)[1]), model=model)
+        np.testing.assert_allclose(r.bpw_A.reshape(-1, 6)[1], one.bpw_A, rtol=1e-12)
+
+
+def test_batches_larger_than_one_block(rng):
+    from pilsencube import scene
+
+    n = scene.BLOCK + 5
+    sun, nadir = random_unit_vectors(rng, n), random_unit_vectors(rng, n)
+    r = pc.simulate(pc.Scene(sun=sun, nadir=nadir))
+    tail = pc.simulate(pc.Scene(sun=sun[-5:], nadir=nadir[-5:]))
+    np.testing.assert_allclose(r.epd_A[-5:], tail.epd_A, rtol=1e-12)
+
+
+def test_scene_broadcasts_altitude():
+    s = pc.Scene(sun=[0, 0, 1.0], nadir=[[0, 0, -1.0]] * 3, altitude_km=[400.0, 600.0, 800.0])
+    assert s.shape == (3,)
+    r = pc.simulate(s)
+    assert np.all(np.diff(r.bpw_A[:, 5]) < 0)  # noon below: higher, less albedo
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        (dict(sun=[np.nan, 0, 1], nadir=[0, 0, -1]), "sun"),
+        (dict(sun=[0, 0, 0], nadir=[0, 0, -1]), "sun"),
+        (dict(sun=[1, 0], nadir=[0, 0, -1]), "sun"),
+        (dict(sun=[1, 0, 0], nadir=[0, 0, 0]), "nadir"),
+        (dict(sun=[1, 0, 0], nadir=[0, 0, -1], altitude_km=0.0), "altitude_km"),
+        (dict(sun=[1, 0, 0], nadir=[0, 0, -1], altitude_km=-100.0), "altitude_km"),
+        (dict(sun=[1, 0, 0], nadir=[0, 0, -1], albedo=1.5), "albedo"),
+        (dict(sun=[[1, 0, 0]] * 2, nadir=[[0, 0, -1]] * 3), "broadcast"),
+    ],
+)
+def test_bad_scene_raises(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        pc.Scene(**kwargs)
+
+
+def test_bad_model_and_scene_type_raise():
+    scene = pc.Scene(sun=[1, 0, 0], nadir=[0, 0, -1])
+    with pytest.raises(ValueError, match="model"):
+        pc.simulate(scene, model="magic")
+    with pytest.raises(ValueError, match="scene"):
+        pc.simulate({"sun": [1, 0, 0]})
+    with pytest.raises(NotImplementedError, match="noise"):
+        pc.simulate(scene, noise="adc")
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        (dict(epd_A=np.zeros(5), bpw_A=np.zeros(6), tps_C=np.zeros(6)), "epd_A"),
+        (dict(epd_A=np.zeros(6), bpw_A=np.zeros((2, 6)), tps_C=np.zeros(6)), "bpw_A"),
+        (dict(epd_A=np.zeros(6), bpw_A=np.zeros(6), tps_C=np.full(6, np.nan)), "tps_C"),
+    ],
+)
+def test_bad_readings_raise(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        pc.Readings(**kwargs)

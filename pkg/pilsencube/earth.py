@@ -53,8 +53,8 @@ def plate_sphere_view_factor(incidence_deg, altitude_km):
 
     References
     ----------
-    J. R. Howell, *A Catalog of Radiation Heat Transfer Configuration Factors*, factor B-?:
-    "differential planar element to sphere". Checked against a direct integration over the
+    J. R. Howell, R. Siegel, M. P. Menguc, *Thermal Radiation Heat Transfer*, 5th ed., configuration
+    factor catalogue: "differential planar element to sphere". Checked against a direct integration over the
     visible cap in the tests.
     """
     theta = np.radians(np.asarray(incidence_deg, dtype=float))
@@ -134,7 +134,10 @@ def cap_quadrature(sun, nadir, altitude_km, n_radial=12, n_azimuth=24):
     CapQuadrature
     """
     sun, nadir = np.broadcast_arrays(np.asarray(sun, float), np.asarray(nadir, float))
-    rho = angular_radius_rad(altitude_km)[..., None]  # (..., 1)
+    altitude_km = np.asarray(altitude_km, dtype=float)
+    shape = np.broadcast_shapes(sun.shape[:-1], altitude_km.shape)
+    sun, nadir = np.broadcast_to(sun, shape + (3,)), np.broadcast_to(nadir, shape + (3,))
+    rho = angular_radius_rad(np.broadcast_to(altitude_km, shape))[..., None]  # (..., 1)
     h_ratio = 1.0 / np.sin(rho)
     up = -nadir
     cos_sun_zenith = np.sum(sun * up, axis=-1, keepdims=True)
@@ -215,3 +218,57 @@ def face_kernels(cap, table, radiance_weights):
     sums = weights @ response.reshape(batch + (nodes, -1))  # (..., W, 6 * D)
     sums = sums.reshape(batch + (weights.shape[-2], 6, table.shape[1])).astype(float)
     return np.moveaxis(sums, [-1, -3], [0, 1])
+
+
+def earth_ir_spectral_irradiance(wavelength_m, incidence_deg, altitude_km, temperature_K=288.0):
+    """Spectral irradiance of the Earth's own emission on a flat plate, W m^-2 m^-1.
+
+    The Earth as a blackbody sphere at ``temperature_K``: E(lambda) = pi B(lambda, T) F(theta, h), F the
+    plate-to-sphere view factor. Broadcast: wavelength along the last axis of the result.
+    """
+    from .spectra import planck_radiance
+
+    f = plate_sphere_view_factor(incidence_deg, altitude_km)
+    return np.pi * planck_radiance(np.asarray(wavelength_m), temperature_K) * np.asarray(f)[..., None]
+
+
+def earth_ir_irradiance_W_m2(incidence_deg, altitude_km, temperature_K=288.0):
+    """Total irradiance of the Earth's emission on a flat plate: sigma T^4 F(theta, h), W/m^2."""
+    from .spectra import stefan_boltzmann_exitance
+
+    return stefan_boltzmann_exitance(temperature_K) * plate_sphere_view_factor(incidence_deg, altitude_km)
+
+
+def albedo_irradiance_W_m2(sun, nadir, altitude_km, albedo=0.30, model="physical", solar_constant_W_m2=None):
+    """Sunlight reflected by the Earth onto each face of the cube (a cosine receiver), W/m^2.
+
+    Parameters
+    ----------
+    sun, nadir : array_like, shape (..., 3)
+        Unit vectors to the Sun and to the Earth's centre, body frame.
+    altitude_km : array_like
+    albedo : float
+    model : {"physical", "uniform"}
+        ``"physical"``: Lambertian reflection of the sunlit part of the visible cap, each point at its
+        own solar zenith angle. ``"uniform"``: the thesis's picture (eq. 3.2), the whole visible cap
+        lit as if the Sun were overhead everywhere, S a F(theta), whatever the Sun's position.
+    solar_constant_W_m2 : float, optional
+        Defaults to :data:`pilsencube.constants.SOLAR_CONSTANT_W_M2`.
+
+    Returns
+    -------
+    ndarray, shape (..., 6)
+    """
+    from .constants import SOLAR_CONSTANT_W_M2
+
+    s0 = SOLAR_CONSTANT_W_M2 if solar_constant_W_m2 is None else solar_constant_W_m2
+    sun = np.asarray(sun, dtype=float)
+    nadir = np.asarray(nadir, dtype=float)
+    if model == "uniform":
+        incidence = np.degrees(np.arccos(np.clip(nadir @ FACE_NORMALS.T, -1, 1)))
+        return s0 * albedo * plate_sphere_view_factor(incidence, np.asarray(altitude_km)[..., None])
+    if model != "physical":
+        raise ValueError(f"model must be 'physical' or 'uniform', got {model!r}")
+    cap = cap_quadrature(sun, nadir, altitude_km, n_radial=16, n_azimuth=32)
+    kernel = face_kernels(cap, response_table([lambda c: c], size=8192), [np.clip(cap.cos_solar_zenith, 0, None)])
+    return s0 * albedo / np.pi * kernel[0, 0]

@@ -1,0 +1,32 @@
+# Jupyter Book 1.x configuration. Every notebook is executed on every build; any error fails it.
+title: "PilsenCUBE: optical attitude determination"
+author: The PilsenCUBE book developers
+copyright: "2026"
+logo: ""
+only_build_toc_files: true
+exclude_patterns: [".venv", "_build", ".pytest_cache", ".git", ".ci", "**.ipynb_checkpoints", "README.md", "tests", "pkg", "benchmarks"]
+
+execute:
+  execute_notebooks: force
+  timeout: 900
+  allow_errors: false
+  stderr_output: remove-warn
+
+parse:
+  myst_enable_extensions: [dollarmath, amsmath, colon_fence, deflist]
+
+bibtex_bibfiles:
+  - book/references.bib
+
+html:
+  use_repository_button: false
+  use_issues_button: false
+  home_page_in_navbar: true
+
+sphinx:
+  config:
+    bibtex_reference_style: author_year
+    nb_execution_raise_on_error: true
+    nb_execution_show_tb: true
+    html_show_copyright: false
+    suppress_warnings: ["mystnb.unknown_mime_type"]

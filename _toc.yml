@@ -1,0 +1,8 @@
+format: jb-book
+root: book/intro
+chapters:
+  - file: notebooks/01_sources
+  - file: notebooks/02_detectors
+  - file: notebooks/reproduction
+  - file: book/errata
+  - file: book/references

@@ -1,0 +1,135 @@
+"""Reusable figures for the book. Every function draws on ``ax`` (a new figure if omitted) and returns it."""
+import matplotlib.pyplot as plt
+import numpy as np
+
+from . import detectors as det
+from . import thesis_data as td
+from .constants import EARTH_TEMPERATURE_K, SUN_SOLID_ANGLE_SR, SUN_TEMPERATURE_K
+from .spectra import am0_spectrum, planck_radiance
+
+COLORS = {"epd": "tab:purple", "bpw": "tab:green", "tps": "tab:red", "thesis": "k", "physical": "tab:blue"}
+
+
+def _axes(ax, **subplot_kw):
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7, 4), **subplot_kw)
+    return ax
+
+
+def blackbody_curves(ax=None):
+    """Spectral exitance of the Sun's photosphere and of the Earth (thesis fig. A.1), log-log."""
+    ax = _axes(ax)
+    lam = np.geomspace(0.1e-6, 100e-6, 800)
+    for temperature, label in ((SUN_TEMPERATURE_K, "Sun"), (EARTH_TEMPERATURE_K, "Earth")):
+        ax.loglog(lam * 1e6, np.pi * planck_radiance(lam, temperature) * 1e-6, label=f"{label}, {temperature:.0f} K")
+    ax.set_xlabel("wavelength (µm)")
+    ax.set_ylabel("spectral exitance (W m⁻² µm⁻¹)")
+    ax.set_ylim(1e-2, 1e9)
+    ax.legend()
+    ax.grid(True, which="both", alpha=0.3)
+    return ax
+
+
+def am0_with_bands(ax=None):
+    """The AM0 spectrum used by the package, a 5772 K blackbody at 1 AU, and each detector's relative response."""
+    ax = _axes(ax)
+    lam, e = am0_spectrum()
+    keep = (lam > 0.2e-6) & (lam < 20e-6)
+    ax.plot(lam[keep] * 1e6, e[keep] * 1e-9, color="0.3", lw=0.7, label="AM0 (ASTM G173 + blackbody tails)")
+    ax.plot(lam[keep] * 1e6, planck_radiance(lam[keep], SUN_TEMPERATURE_K) * SUN_SOLID_ANGLE_SR * 1e-9,
+            color="orange", ls="--", label="blackbody 5772 K at 1 AU")
+    ax.set_xscale("log")
+    ax.set_xlabel("wavelength (µm)")
+    ax.set_ylabel("spectral irradiance (W m⁻² nm⁻¹)")
+    twin = ax.twinx()
+    for key, d in det.DETECTORS.items():
+        r = d.spectral_response(lam[keep])
+        twin.fill_between(lam[keep] * 1e6, r / r.max(), color=COLORS[key], alpha=0.25, label=d.name)
+    twin.set_ylabel("relative response")
+    twin.set_ylim(0, 1.05)
+    lines = ax.get_legend_handles_labels()
+    fills = twin.get_legend_handles_labels()
+    ax.legend(lines[0] + fills[0], lines[1] + fills[1], loc="upper right", fontsize="small")
+    return ax
+
+
+def spectral_responses(axes=None):
+    """Three panels: each detector's spectral response curve with the datasheet points it was built from."""
+    if axes is None:
+        _, axes = plt.subplots(1, 3, figsize=(11, 3.3))
+    ranges = {"epd": (200e-9, 450e-9), "bpw": (300e-9, 1000e-9), "tps": (3e-6, 20e-6)}
+    for ax, (key, d) in zip(axes, det.DETECTORS.items()):
+        lam = np.linspace(*ranges[key], 600)
+        scale = 1e6 if d.kind == "thermopile" else 1e9
+        ax.plot(lam * scale, d.spectral_response(lam), color=COLORS[key])
+        ax.set_title(d.name)
+        ax.set_xlabel("wavelength (µm)" if d.kind == "thermopile" else "wavelength (nm)")
+        ax.set_ylabel("transmittance" if d.kind == "thermopile" else "responsivity (A/W)")
+        ax.grid(alpha=0.3)
+    sheet = det.EPD365.datasheet
+    axes[0].plot(np.array(sheet["range_1pct_m"]) * 1e9, [0.01 * sheet["peak_A_W"]] * 2, "ko", ms=4, label="datasheet")
+    axes[0].plot([sheet["peak_m"] * 1e9], [sheet["peak_A_W"]], "ko", ms=4)
+    sheet = det.BPW21.datasheet
+    axes[1].plot(np.array(sheet["range_10pct_m"]) * 1e9, [0.1 * sheet["peak_A_W"]] * 2, "ko", ms=4, label="datasheet")
+    axes[1].plot([sheet["peak_m"] * 1e9], [sheet["peak_A_W"]], "ko", ms=4)
+    axes[2].plot([5.5], [0.05], "ko", ms=4, label="datasheet")
+    axes[2].hlines(0.77, 7.5, 13.5, color="k", ls=":", label="> 77 % (7.5-13.5 µm)")
+    for ax in axes:
+        ax.legend(fontsize="small")
+    return axes
+
+
+def angular_responses(ax=None):
+    """Datasheet angular responses of the three detectors, and Table C.1's Sun column normalised."""
+    ax = _axes(ax)
+    angle = np.linspace(0, 90, 181)
+    for key, d in det.DETECTORS.items():
+        ax.plot(angle, d.relative_sensitivity(angle), color=COLORS[key], label=f"{d.name} (datasheet)")
+    for name, marker in (("EPD", "o"), ("BPW", "s")):
+        column = td.C1_CURRENT_A[(name, "sun")]
+        ax.plot(td.C1_ANGLE_DEG, column / column[0], marker, mfc="none", color="k", label=f"Table C.1 {name} Sun / I(0°)")
+    ax.set_xlabel("angle of incidence (°)")
+    ax.set_ylabel("relative sensitivity")
+    ax.legend(fontsize="small")
+    ax.grid(alpha=0.3)
+    return ax
+
+
+def currents_vs_angle(thesis, physical, ax=None, title=""):
+    """One detector and source: Table C.1 (thesis) and the physical model, currents vs angle, log scale."""
+    ax = _axes(ax)
+    ax.semilogy(td.C1_ANGLE_DEG, thesis, "o-", color=COLORS["thesis"], ms=4, label="thesis (Table C.1)")
+    ax.semilogy(td.C1_ANGLE_DEG, physical, "s-", color=COLORS["physical"], ms=4, label="physical model")
+    ax.set_xlabel("angle (°)")
+    ax.set_ylabel("current (A)")
+    ax.set_title(title)
+    ax.legend(fontsize="small")
+    ax.grid(True, which="both", alpha=0.3)
+    return ax
+
+
+def tps_calibration_curve(ax=None):
+    """The TPS 230 datasheet output table (thesis fig. 3.5) and the package's calibrated radiometric curve."""
+    ax = _axes(ax)
+    t_c = np.linspace(-60, 140, 201)
+    ax.plot(t_c, det.tps_output_V(det.tps_band_radiance(t_c + 273.15)) * 1e3, color=COLORS["physical"],
+            label="radiometric model (calibrated)")
+    ax.plot(td.TPS230_TABLE_OBJECT_C, td.TPS230_TABLE_OUTPUT_V * 1e3, "ko", ms=4, label="datasheet table (sensor 25 °C)")
+    ax.set_xlabel("object temperature (°C)")
+    ax.set_ylabel("output (mV)")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    return ax
+
+
+def tps_apparent_temperature(angle_deg, thesis_C, physical_C, ax=None):
+    """Apparent Earth temperature seen by the TPS vs the face's angle from nadir (thesis fig. 5.2)."""
+    ax = _axes(ax)
+    ax.plot(angle_deg, thesis_C, color=COLORS["thesis"], label="thesis (script D.4)")
+    ax.plot(angle_deg, physical_C, color=COLORS["physical"], label="physical model")
+    ax.axhline(td.TVIS_EARTH_C, color="0.5", ls=":", label="TvisEarth (thesis)")
+    ax.set_xlabel("angle between face normal and nadir (°)")
+    ax.set_ylabel("apparent temperature (°C)")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    return ax

@@ -19,12 +19,17 @@ bibtex_bibfiles:
   - book/references.bib
 
 html:
+  favicon: book/favicon.png
   use_repository_button: false
   use_issues_button: false
   home_page_in_navbar: true
 
 sphinx:
+  local_extensions:
+    unique_scripts: book/_ext
   config:
+    html_context:
+      default_mode: light
     bibtex_reference_style: author_year
     nb_execution_raise_on_error: true
     nb_execution_show_tb: true

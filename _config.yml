@@ -32,6 +32,7 @@ sphinx:
       default_mode: light
     bibtex_reference_style: author_year
     nb_execution_raise_on_error: true
+    nb_render_markdown_format: myst  # tables in Markdown outputs
     nb_execution_show_tb: true
     html_show_copyright: false
     suppress_warnings: ["mystnb.unknown_mime_type"]

@@ -23,8 +23,11 @@ CHAPTERS = ["book/intro.html", "notebooks/01_sources.html", "notebooks/02_detect
 @pytest.fixture(scope="module")
 def server():
     assert HTML.is_dir(), "no _build/html: run `make book` first"
-    handler = functools.partial(http.server.SimpleHTTPRequestHandler, directory=str(HTML))
-    handler.log_message = lambda *args: None
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def log_message(self, *args):
+            pass
+
+    handler = functools.partial(Quiet, directory=str(HTML))
     httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
     thread = threading.Thread(target=httpd.serve_forever, daemon=True)
     thread.start()
@@ -88,6 +91,7 @@ def test_page_renders_cleanly(server, browser, page_path):
 
     text = page.inner_text("body")
     assert "Traceback (most recent call last)" not in text, f"{page_path}: a Python traceback is on the page"
+    assert "|---|" not in text, f"{page_path}: a Markdown table was printed as text"
     assert page.locator(".output.traceback, .cell_output .error").count() == 0, f"{page_path}: an error output"
     assert not failed_local, f"{page_path}: local requests failed: {failed_local}"
     assert not errors, f"{page_path}: console errors: {errors}"

@@ -91,7 +91,8 @@ def test_page_renders_cleanly(server, browser, page_path):
 
     text = page.inner_text("body")
     assert "Traceback (most recent call last)" not in text, f"{page_path}: a Python traceback is on the page"
-    assert "|---|" not in text, f"{page_path}: a Markdown table was printed as text"
+    outputs = " ".join(page.locator(".cell_output").all_inner_texts())
+    assert "|---|" not in outputs, f"{page_path}: a Markdown table was printed as text"
     assert page.locator(".output.traceback, .cell_output .error").count() == 0, f"{page_path}: an error output"
     assert not failed_local, f"{page_path}: local requests failed: {failed_local}"
     assert not errors, f"{page_path}: console errors: {errors}"

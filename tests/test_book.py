@@ -3,6 +3,7 @@
 `make test` builds the book first; run `make book` before calling pytest by hand.
 """
 import functools
+import re
 import http.server
 import shutil
 import threading
@@ -92,7 +93,7 @@ def test_page_renders_cleanly(server, browser, page_path):
     text = page.inner_text("body")
     assert "Traceback (most recent call last)" not in text, f"{page_path}: a Python traceback is on the page"
     outputs = " ".join(page.locator(".cell_output").all_inner_texts())
-    assert "|---|" not in outputs, f"{page_path}: a Markdown table was printed as text"
+    assert not re.search(r"\|\s*[-\u2013\u2014]+\s*\|", outputs), f"{page_path}: a Markdown table was printed as text"
     assert page.locator(".output.traceback, .cell_output .error").count() == 0, f"{page_path}: an error output"
     assert not failed_local, f"{page_path}: local requests failed: {failed_local}"
     assert not errors, f"{page_path}: console errors: {errors}"

@@ -78,3 +78,26 @@ def test_eclipse():
 def test_bad_altitude_raises(bad):
     with pytest.raises(ValueError, match="altitude_km"):
         earth.angular_radius_rad(bad)
+
+
+def test_earth_ir_spectral_irradiance_integrates_to_sigma_t4_f():
+    lam = np.geomspace(1e-6, 1e-3, 20001)
+    spectral = earth.earth_ir_spectral_irradiance(lam, np.array([0.0, 70.0]), 600.0, 288.0)
+    assert spectral.shape == (2, lam.size)
+    np.testing.assert_allclose(np.trapezoid(spectral, lam, axis=-1), earth.earth_ir_irradiance_W_m2(np.array([0.0, 70.0]), 600.0), rtol=1e-4)
+    assert earth.earth_ir_irradiance_W_m2(0.0, 600.0) == pytest.approx(5.670374419e-8 * 288.0**4 * (6371 / 6971) ** 2)
+
+
+def test_albedo_irradiance_physical_against_uniform():
+    nadir = np.array([0, 0, -1.0])
+    noon = earth.albedo_irradiance_W_m2([0, 0, 1.0], nadir, 600.0)
+    uniform = earth.albedo_irradiance_W_m2([0, 0, 1.0], nadir, 600.0, model="uniform")
+    # At noon only the off-nadir points' lower Sun separates the two: a few per cent at most.
+    assert noon[5] == pytest.approx(uniform[5], rel=0.02) and noon[5] < uniform[5]
+    assert uniform[5] == pytest.approx(1361 * 0.3 * (6371 / 6971) ** 2)
+    midnight = earth.albedo_irradiance_W_m2([0, 0, -1.0], nadir, 600.0)
+    assert np.all(midnight == 0)
+    # The uniform model ignores where the Sun is; the physical one does not.
+    assert np.all(earth.albedo_irradiance_W_m2([0, 0, -1.0], nadir, 600.0, model="uniform") == uniform)
+    with pytest.raises(ValueError, match="model"):
+        earth.albedo_irradiance_W_m2([0, 0, 1.0], nadir, 600.0, model="fancy")

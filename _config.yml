@@ -28,6 +28,7 @@ sphinx:
   local_extensions:
     unique_scripts: book/_ext
   config:
+    html_extra_path: ["book/_extra"]  # favicon.ico at the root, for pages without a <link rel=icon>
     html_context:
       default_mode: light
     bibtex_reference_style: author_year

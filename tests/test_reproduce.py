@@ -36,10 +36,31 @@ def test_scripts_within_001_degC(records):
 def test_every_record_off_by_more_than_5_percent_says_why(records):
     for r in records.values():
         assert set(r.as_dict()) == {"name", "thesis", "value", "unit", "rel_error", "note"}
+        if r.name.startswith("C.2/"):
+            continue  # its own rule, below
         if not abs(r.rel_error) <= 0.05:
             assert len(r.note) > 20, r.name
         else:
             assert r.note == ""
+
+
+def test_table_c2_within_01_db_or_with_a_note(records):
+    c2 = [r for n, r in records.items() if n.startswith("C.2/")]
+    assert len(c2) == 108
+    for r in c2:
+        if abs(r.value - r.thesis) > 0.1:
+            assert r.note, r.name
+    flagged = {r.name for r in c2 if r.note}
+    assert {"C.2/EPD sun NEP/10", "C.2/BPW albedo/25", "C.2/BPW sun/30"} <= flagged
+    assert sum(abs(r.value - r.thesis) <= 0.1 for r in c2) >= 105
+
+
+def test_chapter4_numbers_within_half_a_percent(records):
+    names = ["eq4.2/EPD BPW bandwidth", "eq4.2/TPS bandwidth", "eq4.8/BPW noise", "eq4.10/BPW albedo SNR",
+             "ch4.1/EPD two impedances", "ch4.1/EPD NEP", "ch4.1/BPW NEP", "ch4.1/TPS 0 deg"]
+    for name in names:
+        assert abs(records[name].rel_error) < 0.005, name
+    assert abs(records["ch4.1/TPS 35 deg"].rel_error) < 0.01  # printed to two digits: 48 uV
 
 
 def test_rel_error_definition(records):

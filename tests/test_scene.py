@@ -157,7 +157,7 @@ def test_bad_model_and_scene_type_raise():
         pc.simulate(scene, model="magic")
     with pytest.raises(ValueError, match="scene"):
         pc.simulate({"sun": [1, 0, 0]})
-    with pytest.raises(NotImplementedError, match="noise"):
+    with pytest.raises(ValueError, match="noise"):
         pc.simulate(scene, noise="adc")
 
 

@@ -39,11 +39,51 @@ def _rel_error(value, thesis):
     return float((value - thesis) / abs(thesis))
 
 
-def _record(name, thesis, value, unit, note_if_off=""):
+def _record(name, thesis, value, unit, note_if_off="", agrees=None):
+    """A record; ``note_if_off`` is attached unless ``agrees`` (default: within 5 %) holds."""
     thesis, value = float(thesis), float(value)
     err = _rel_error(value, thesis)
-    note = note_if_off if not (abs(err) <= NOTE_THRESHOLD) else ""
-    return Record(name, thesis, value, unit, err, note)
+    ok = abs(err) <= NOTE_THRESHOLD if agrees is None else agrees
+    return Record(name, thesis, value, unit, err, "" if ok else note_if_off)
+
+
+def noise_records():
+    """Chapter 4 and Table C.2: the thesis's noise numbers recomputed with its own convention."""
+    from . import noise
+    from .electronics import THESIS_ELECTRONICS
+
+    records = [
+        _record("eq4.2/EPD BPW bandwidth", td.BW_PHOTODIODE_HZ, THESIS_ELECTRONICS.bpw.preamp.bandwidth_hz, "Hz"),
+        _record("eq4.2/TPS bandwidth", td.BW_TPS_HZ, THESIS_ELECTRONICS.tps.preamp.bandwidth_hz, "Hz"),
+    ]
+    bpw = noise.noise_budget("BPW", convention="thesis")
+    records.append(_record("eq4.8/BPW noise", td.EQ48_BPW_NOISE_V, bpw["total"], "V"))
+    signal = td.C1_CURRENT_A[("BPW", "albedo")][0] * td.R_IN_BPW_OHM
+    records.append(_record("eq4.9/BPW albedo signal", td.EQ49_SIGNAL_V, signal, "V"))
+    records.append(_record("eq4.10/BPW albedo SNR", td.EQ410_SNR_DB, noise.thesis_snr_db(signal, bpw["total"]), "dB"))
+    values = {
+        "EPD two impedances": noise.noise_budget("EPD", convention="thesis", method="two_impedances")["total"],
+        "EPD NEP": noise.noise_budget("EPD", convention="thesis", method="nep")["total"],
+        "BPW NEP": bpw["total"],
+        "TPS 0 deg": noise.noise_budget("TPS", convention="thesis", source_resistance_ohm=td.TPS_SCRIPT_CASES["0"][0])["total"],
+        "TPS 35 deg": noise.noise_budget("TPS", convention="thesis", source_resistance_ohm=td.TPS_SCRIPT_CASES["35"][0])["total"],
+    }
+    for name, thesis in td.CH41_NOISE_V.items():
+        records.append(_record(f"ch4.1/{name}", thesis, values[name], "V"))
+    recomputed = noise.table_c2_snr_db()
+    for column, printed in td.C2_SNR_DB.items():
+        for angle, thesis, value in zip(td.C2_ANGLE_DEG, printed, recomputed[column]):
+            garbled = td.C2_GARBLED.get((column, angle))
+            if garbled:
+                note = f"{garbled}; stored decoded"
+            elif column == "BPW sun" and angle == 30.0:
+                note = "C.2 used 0.898 mA (the kvabpwsun quantiser's value) where Table C.1 prints 0.868 mA"
+            else:
+                note = "the printed value disagrees with its own formula on Table C.1's current: a typo"
+            off = abs(value - thesis) > 0.1
+            records.append(_record(f"C.2/{column}/{angle:.0f}", thesis, value, "dB", note,
+                                   agrees=not off and not garbled))
+    return records
 
 
 def c1_physical_currents_A(altitude_km=600.0):
@@ -80,7 +120,9 @@ def reproduce():
     list of Record
         ``C.1/<EPD|BPW> <sun|albedo>/<angle>`` (physical model vs Table C.1), ``D.2/...`` and
         ``D.3/...`` (scripts run literally), ``D.4/<angle>`` (the ``kvatps`` thresholds from script
-        D.4). A note explains every record more than 5 % off.
+        D.4), then chapter 4's noise numbers (``eq4.2/``, ``eq4.8/``, ``eq4.9/``, ``eq4.10/``,
+        ``ch4.1/``) and Table C.2 (``C.2/<column>/<angle>``, 108 values) with the thesis's own
+        convention. A note explains every record more than 5 % off (Table C.2: more than 0.1 dB off).
     """
     records = []
     physical = c1_physical_currents_A()
@@ -92,7 +134,7 @@ def reproduce():
     angles, curve = det.script_d4_curve_C()
     for k, thesis in enumerate(td.KVATPS_THRESHOLDS_C):
         records.append(_record(f"D.4/{5 * k}", thesis, curve[5 * k], "degC"))
-    return records
+    return records + noise_records()
 
 
 def format_table(records):

@@ -138,10 +138,12 @@ def simulate(scene, model="physical", noise=None, rng=None):
         albedo integrated over the sunlit part of the visible cap (Lambertian); the TPS's filtered
         radiant power from the Earth (blackbody), space, the Sun and the albedo, minus its own
         emission at 25 deg C, through the calibrated output curve back to an apparent temperature.
-    noise : None
-        Ideal readings. Realistic electronics arrive with the noise chapter.
-    rng : numpy.random.Generator, optional
-        Reserved for ``noise``.
+    noise : Electronics, optional
+        ``None`` (default): ideal readings. An :class:`pilsencube.electronics.Electronics` (e.g.
+        ``THESIS_ELECTRONICS``): readings as its ADC delivers them, converted back to A and deg C
+        (gain, noise, the photodiode's clamp, saturation, 12-bit quantisation, averaging).
+    rng : numpy.random.Generator
+        Required with ``noise``: the noise draws.
 
     Returns
     -------
@@ -152,14 +154,16 @@ def simulate(scene, model="physical", noise=None, rng=None):
         raise ValueError(f"scene must be a pilsencube.Scene, got {type(scene).__name__}")
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, got {model!r}")
-    if noise is not None:
-        raise NotImplementedError("noise: only ideal readings (noise=None) are implemented so far")
+    if noise is not None and not hasattr(noise, "read"):
+        raise ValueError(f"noise must be None or an Electronics, got {type(noise).__name__}")
     if model == "thesis":
-        return _simulate_thesis(scene)
-    flat = scene.reshape(-1)
-    parts = [_simulate_physical(_slice(flat, start)) for start in range(0, max(flat.shape[0], 1), BLOCK)]
-    out = {name: np.concatenate([getattr(p, name) for p in parts]).reshape(scene.shape + (6,)) for name in ("epd_A", "bpw_A", "tps_C")}
-    return Readings(**out)
+        ideal = _simulate_thesis(scene)
+    else:
+        flat = scene.reshape(-1)
+        parts = [_simulate_physical(_slice(flat, start)) for start in range(0, max(flat.shape[0], 1), BLOCK)]
+        ideal = Readings(**{name: np.concatenate([getattr(p, name) for p in parts]).reshape(scene.shape + (6,))
+                            for name in ("epd_A", "bpw_A", "tps_C")})
+    return ideal if noise is None else noise.read(ideal, rng)
 
 
 def _slice(flat, start):

@@ -39,3 +39,51 @@ TVIS_EARTH_C = -202.4
 TPS230_TABLE_OBJECT_C = np.array([-20, -10, 0, 10, 20, 25, 30, 40, 50, 60, 70, 80, 90, 100, 120], dtype=float)
 TPS230_TABLE_OUTPUT_V = np.array([-0.94, -0.77, -0.58, -0.36, -0.13, 0.0, 0.13, 0.42, 0.73, 1.06, 1.43, 1.82,
                                   2.24, 2.68, 3.66]) * 1e-3
+
+# ---------------------------------------------------------------- chapter 4 and appendix D.1: noise
+
+#: Preamplifier (LTC6079, non-inverting): GBW and the resistor values of sec. 4.1.
+GBW_HZ = 360e3
+R1_PHOTODIODE_OHM, R2_OHM, R1_TPS_OHM = 100e3, 330e3, 820.0
+#: Eq. (4.2)'s printed bandwidths, Hz.
+BW_PHOTODIODE_HZ, BW_TPS_HZ = 83721.0, 892.3282
+#: Amplifier figures used by eq. (4.6) and scripts D.1: "noise current" (the LTC6079's input bias
+#: current), voltage noise density; D.1.7-8 use 50 pA for the TPS channel.
+AMP_CURRENT_A, AMP_CURRENT_TPS_A, AMP_VOLTAGE_V_RTHZ = 350e-12, 50e-12, 18e-9
+#: Loads: BPW 2.2 kOhm, EPD 100 kOhm; worst-case temperature 70 deg C.
+R_IN_BPW_OHM, R_IN_EPD_OHM, NOISE_TEMPERATURE_K = 2200.0, 100e3, 338.15
+#: Scripts D.1.1-4: EPD shunt resistance at 5, 25, 45, 65 deg C ("halves every +10 deg C"), Ohm.
+EPD_RSH_OHM = np.array([800, 200, 50, 12.5]) * 1e9
+EPD_RSH_TEMPERATURE_C = np.array([5.0, 25.0, 45.0, 65.0])
+#: D.1.7-8: the TPS source resistance is the 100 kOhm NTC's R_max1 at the object temperature
+#: (Table 6: 163 900 Ohm at 15 deg C, 968 201 Ohm at -20 deg C), the signals 0.24 mV and 0.94 mV.
+TPS_SCRIPT_CASES = {"0": (163900.0, 0.24e-3), "35": (968201.0, 0.94e-3)}
+
+#: Eq. (4.8) and sec. 4.1's results, V rms (no averaging).
+EQ48_BPW_NOISE_V = 7.21e-6
+CH41_NOISE_V = {"EPD two impedances": 37.529e-6, "EPD NEP": 35.459e-6, "BPW NEP": 7.21e-6, "TPS 0 deg": 8.3e-6,
+                "TPS 35 deg": 48e-6}
+#: LTspice results of sec. 4.2 (not recomputed: the circuit simulation is not part of the package).
+LTSPICE_NOISE_V = {"EPD": 37.685e-6, "BPW": 37.685e-6, "TPS": 12.193e-6}
+#: Eq. (4.9)-(4.10): the BPW albedo signal at 0 deg and its SNR.
+EQ49_SIGNAL_V, EQ410_SNR_DB = 0.5852, 104.2
+
+#: Table C.2, SNR in dB vs angle 0, 5, ..., 85 deg, as printed (typos kept; two garbled cells decoded, see below).
+C2_ANGLE_DEG = np.arange(0.0, 86.0, 5.0)
+C2_SNR_DB = {
+    "EPD albedo 2imp": [75.20, 75.20, 75.12, 74.96, 74.62, 74.27, 73.83, 73.36, 72.85, 72.36, 71.84, 71.20, 70.48,
+                        69.67, 68.75, 67.77, 66.68, 65.56],
+    "EPD albedo NEP": [75.69, 75.69, 75.61, 75.45, 75.11, 74.76, 74.33, 73.86, 73.34, 72.86, 72.33, 71.70, 70.97,
+                       70.16, 69.24, 68.26, 67.18, 66.06],
+    "EPD sun 2imp": [90.35, 90.33, 90.24, 90.10, 89.90, 89.32, 88.09, 86.33, 84.33, 81.73, 77.58, 71.23, 64.33,
+                     60.51, 56.04, 50.66, 44.33, 34.13],
+    "EPD sun NEP": [90.85, 90.82, 60.73, 90.59, 90.40, 89.82, 88.58, 86.83, 84.83, 82.22, 78.07, 71.73, 64.83, 61.00,
+                    56.54, 51.15, 44.83, 34.63],
+    "BPW albedo": [104.20, 104.20, 104.14, 103.94, 103.66, 13.31, 102.87, 102.40, 101.90, 101.38, 100.86, 100.27,
+                   99.52, 98.69, 97.79, 96.77, 95.70, 94.59],
+    "BPW sun": [117.07, 116.99, 116.92, 116.77, 116.62, 116.05, 114.78, 113.02, 111.02, 108.42, 104.24, 97.92, 91.02,
+                87.19, 82.71, 77.37, 71.02, 60.82],
+}
+#: Cells of Table C.2 garbled in print, stored above as decoded: how they appear in the seed.
+C2_GARBLED = {("EPD sun 2imp", 20.0): "printed as 06'68: 89,90 upside down",
+              ("EPD sun NEP", 20.0): "printed as 90'40: 90,40 with an apostrophe for the decimal comma"}

@@ -1,0 +1,326 @@
+"""The signal chain behind each detector: load, photodiode, preamplifier, ADC (Karel 2013, ch. 4).
+
+The thesis's circuit (figs. 4.1-4.3): each photodiode in photovoltaic mode across a load R_in
+(EPD 100 kOhm, BPW 2.2 kOhm), the thermopile directly, each into an LTC6079 non-inverting stage
+(G = 1 + R2/R1, eq. 4.1; BW = GBW/G, eq. 4.2) and the ADuC842's 12-bit ADC (0-2.5 V, 16 samples
+averaged, no anti-alias filter). :data:`THESIS_ELECTRONICS` is that circuit; :func:`proposed_electronics`
+builds the alternative chapter 3 proposes. ``simulate(..., noise=electronics, rng=...)`` uses these
+to turn ideal readings into what the ADC delivers.
+"""
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from scipy.special import wrightomega
+
+from . import detectors as det
+from . import thesis_data as td
+from .constants import BOLTZMANN_J_K, ELEMENTARY_CHARGE_C, ZERO_CELSIUS_K
+
+ROOM_K = 298.15
+
+
+def thermal_voltage_V(temperature_K=ROOM_K):
+    """kT/q, V."""
+    return BOLTZMANN_J_K * np.asarray(temperature_K, dtype=float) / ELEMENTARY_CHARGE_C
+
+
+@dataclass(frozen=True)
+class Preamp:
+    """One amplifier stage: gain, -3 dB bandwidth, input noise, output offset.
+
+    Attributes
+    ----------
+    gain : float
+        Voltage gain from its input to the ADC.
+    bandwidth_hz : float
+        -3 dB bandwidth of its single-pole response.
+    voltage_noise_V_rtHz : float
+        Input voltage-noise density (LTC6079: 18 nV/rtHz).
+    bias_current_A : float
+        Input bias current (LTC6079: up to 350 pA hot), a DC offset across the source resistance.
+    offset_V : float
+        Output offset added before the ADC (a reference), V.
+    """
+
+    gain: float
+    bandwidth_hz: float
+    voltage_noise_V_rtHz: float = td.AMP_VOLTAGE_V_RTHZ
+    bias_current_A: float = td.AMP_CURRENT_A
+    offset_V: float = 0.0
+
+    @classmethod
+    def non_inverting(cls, r1_ohm, r2_ohm=td.R2_OHM, gbw_hz=td.GBW_HZ, **kwargs):
+        """Eq. (4.1)-(4.2): G = 1 + R2/R1, BW = GBW / G."""
+        if r1_ohm <= 0 or r2_ohm < 0 or gbw_hz <= 0:
+            raise ValueError("r1_ohm and gbw_hz must be > 0, r2_ohm >= 0")
+        gain = 1.0 + r2_ohm / r1_ohm
+        return cls(gain=gain, bandwidth_hz=gbw_hz / gain, **kwargs)
+
+    @property
+    def noise_bandwidth_hz(self):
+        """Noise-equivalent bandwidth of a single-pole response: pi/2 times the -3 dB bandwidth."""
+        return np.pi / 2 * self.bandwidth_hz
+
+    @property
+    def current_noise_A_rtHz(self):
+        """Input current-noise density taken as the bias current's shot noise sqrt(2 q I_b) (an upper
+        bound for a CMOS input)."""
+        return np.sqrt(2 * ELEMENTARY_CHARGE_C * self.bias_current_A)
+
+
+@dataclass(frozen=True)
+class ADC:
+    """A successive-approximation ADC with averaging (ADuC842: 12 bit, 0-2.5 V)."""
+
+    bits: int = 12
+    reference_V: float = 2.5
+    samples: int = 16
+
+    @property
+    def lsb_V(self):
+        return self.reference_V / 2**self.bits
+
+    @property
+    def quantization_rms_V(self):
+        """LSB / sqrt(12): the rms error of one conversion of a signal spread over many codes."""
+        return self.lsb_V / np.sqrt(12)
+
+
+@dataclass(frozen=True)
+class Photodiode:
+    """Diode model of a photodiode in photovoltaic mode: I_ph = V/R + I_s (exp(V / n V_T) - 1).
+
+    ``saturation_current_A`` is chosen from the datasheet: for the BPW 21 its open-circuit voltage
+    (400 mV at 1000 lx, where I_ph = 10 nA/lx x 1000 lx); for the EPD-365 its zero-bias shunt
+    resistance (200 GOhm: I_s = n V_T / R_sh). ``shunt_ohm`` halves every +10 deg C from 25 deg C.
+    """
+
+    saturation_current_A: float
+    ideality: float = 1.0
+    shunt_ohm_25C: float = np.inf
+
+    def shunt_ohm(self, temperature_K=ROOM_K):
+        """Zero-bias shunt resistance at ``temperature_K`` (halves every +10 K)."""
+        return self.shunt_ohm_25C * 2.0 ** (-(np.asarray(temperature_K) - ROOM_K) / 10.0)
+
+    def loaded_voltage_V(self, photocurrent_A, load_ohm, temperature_K=ROOM_K):
+        """Voltage across the diode and its load for a photocurrent (exact, via the Wright omega function).
+
+        V = (I + I_s) R - n V_T omega(ln(I_s R / n V_T) + (I + I_s) R / n V_T); for small currents
+        this is I R, and it clamps near the open-circuit voltage for large ones.
+        """
+        current = np.asarray(photocurrent_A, dtype=float)
+        nvt = self.ideality * thermal_voltage_V(temperature_K)
+        i_s = self.saturation_current_A
+        arg = np.log(i_s * load_ohm / nvt) + (current + i_s) * load_ohm / nvt
+        return np.real((current + i_s) * load_ohm - nvt * wrightomega(arg))
+
+    def open_circuit_voltage_V(self, photocurrent_A, temperature_K=ROOM_K):
+        """n V_T ln(1 + I / I_s)."""
+        return self.ideality * thermal_voltage_V(temperature_K) * np.log1p(np.asarray(photocurrent_A) / self.saturation_current_A)
+
+
+def _bpw_diode():
+    i_1000lx = 10e-9 * 1000.0  # datasheet: 10 nA/lx
+    i_s = i_1000lx / np.expm1(det.BPW21.datasheet["voc_V_1000lx"] / thermal_voltage_V())
+    return Photodiode(saturation_current_A=float(i_s))
+
+
+def _epd_diode():
+    r_sh = 200e9
+    return Photodiode(saturation_current_A=float(thermal_voltage_V() / r_sh), shunt_ohm_25C=r_sh)
+
+
+@dataclass(frozen=True)
+class Channel:
+    """One detector's signal path.
+
+    Attributes
+    ----------
+    detector : Detector
+    preamp : Preamp
+    topology : {"photovoltaic", "transimpedance", "thermopile"}
+        "photovoltaic": the diode across ``load_ohm`` (the thesis's circuit: clamps near V_oc);
+        "transimpedance": the diode held at zero bias, V = I * ``load_ohm`` (linear);
+        "thermopile": its output voltage straight into the preamp.
+    load_ohm : float
+        R_in (photovoltaic) or the feedback resistor (transimpedance); the thermopile's own
+        resistance R_TP for "thermopile".
+    diode : Photodiode or None
+    """
+
+    detector: det.Detector
+    preamp: Preamp
+    topology: str
+    load_ohm: float
+    diode: Photodiode | None = None
+
+    def __post_init__(self):
+        if self.topology not in ("photovoltaic", "transimpedance", "thermopile"):
+            raise ValueError(f"topology must be photovoltaic, transimpedance or thermopile, got {self.topology!r}")
+        if not self.load_ohm > 0:
+            raise ValueError("load_ohm must be > 0")
+
+    def input_voltage_V(self, signal, temperature_K=ROOM_K, ideal=False):
+        """Voltage at the preamp input for a photocurrent (A) or a thermopile output (V).
+
+        ``ideal=True`` ignores the diode's forward conduction (the thesis's U = I R_in).
+        """
+        signal = np.asarray(signal, dtype=float)
+        if self.topology == "thermopile":
+            return signal
+        if self.topology == "transimpedance" or ideal or self.diode is None:
+            return signal * self.load_ohm
+        return self.diode.loaded_voltage_V(signal, self.load_ohm, temperature_K)
+
+    def adc_voltage_V(self, signal, temperature_K=ROOM_K, ideal=False):
+        """Voltage the ADC would see, before clipping to its range."""
+        return self.preamp.gain * self.input_voltage_V(signal, temperature_K, ideal) + self.preamp.offset_V
+
+
+@dataclass(frozen=True)
+class Electronics:
+    """The three channels of a face and the ADC they share.
+
+    ``temperature_K`` is the electronics' temperature (noise, diode); ``dither`` adds Gaussian dither of
+    half an LSB rms at the ADC input before each conversion.
+    """
+
+    epd: Channel
+    bpw: Channel
+    tps: Channel
+    adc: ADC = field(default_factory=ADC)
+    temperature_K: float = ROOM_K
+    dither: bool = False
+
+    def channel(self, key):
+        if key not in ("epd", "bpw", "tps"):
+            raise ValueError(f"channel must be 'epd', 'bpw' or 'tps', got {key!r}")
+        return getattr(self, key)
+
+    def with_temperature(self, temperature_K):
+        return replace(self, temperature_K=temperature_K)
+
+    def read(self, readings, rng):
+        """Ideal readings as the ADC delivers them, converted back to A and deg C.
+
+        Each channel: the signal through its load (the photovoltaic diode clamps) and preamp, Gaussian
+        analog noise from the corrected budget (:func:`pilsencube.noise.noise_budget`), ``adc.samples``
+        12-bit conversions clipped to 0 ... full scale and averaged; then back as the on-board software
+        would: I = V / R for the photodiodes (linear, so a clamped diode reads low), the calibrated
+        thermopile curve for the TPS.
+
+        Parameters
+        ----------
+        readings : pilsencube.Readings
+        rng : numpy.random.Generator
+
+        Returns
+        -------
+        pilsencube.Readings
+        """
+        from .noise import noise_budget
+        from .scene import Readings
+
+        if not isinstance(rng, np.random.Generator):
+            raise ValueError("rng must be a numpy.random.Generator (numpy.random.default_rng(seed))")
+        out = {}
+        for key, field_name in (("epd", "epd_A"), ("bpw", "bpw_A"), ("tps", "tps_C")):
+            channel = self.channel(key)
+            value = getattr(readings, field_name)
+            signal = det.tps_output_V(det.tps_band_radiance(np.clip(value + ZERO_CELSIUS_K, 1.0, 2000.0))) if key == "tps" else value
+            sigma = channel.preamp.gain * noise_budget(key, signal if key != "tps" else 0.0 * signal, electronics=self)["analog"]
+            code = digitise(channel.adc_voltage_V(signal, self.temperature_K), self.adc, sigma, rng, self.dither)
+            v_in = (code_to_adc_voltage_V(code, self.adc) - channel.preamp.offset_V) / channel.preamp.gain
+            if key == "tps":
+                out[field_name] = det.tps_apparent_temperature_C(np.minimum(v_in, _tps_max_output_V()))
+            else:
+                out[field_name] = v_in / channel.load_ohm
+        return Readings(**out)
+
+
+THESIS_ELECTRONICS = Electronics(
+    epd=Channel(det.EPD365, Preamp.non_inverting(td.R1_PHOTODIODE_OHM), "photovoltaic", td.R_IN_EPD_OHM, _epd_diode()),
+    bpw=Channel(det.BPW21, Preamp.non_inverting(td.R1_PHOTODIODE_OHM), "photovoltaic", td.R_IN_BPW_OHM, _bpw_diode()),
+    tps=Channel(det.TPS230, Preamp.non_inverting(td.R1_TPS_OHM, bias_current_A=td.AMP_CURRENT_TPS_A), "thermopile", 110e3),
+)
+"""The thesis's circuit (figs. 4.1-4.3): R_in 100 kOhm / 2.2 kOhm, G = 4.3 (photodiodes) and 403 (TPS)."""
+
+
+def proposed_electronics(max_current_A, tps_range_V, bandwidth_hz=1e3, headroom=0.9, adc=ADC()):
+    """A channel set that keeps every detector inside the ADC's range.
+
+    Photodiodes: a transimpedance stage (the diode at zero bias, linear) with R_f chosen so the
+    brightest current reaches ``headroom`` of full scale, filtered to ``bandwidth_hz``. Thermopile: a
+    gain and an output offset mapping ``tps_range_V`` = (lowest, highest) output onto the same span.
+
+    Parameters
+    ----------
+    max_current_A : mapping
+        ``{"epd": I_max, "bpw": I_max}``, A.
+    tps_range_V : (float, float)
+        Thermopile output range to cover, V (negative below the sensor's temperature).
+    bandwidth_hz : float
+        Bandwidth of every channel (C_f across R_f; an RC before the ADC for the TPS).
+
+    Returns
+    -------
+    Electronics
+    """
+    low, high = tps_range_V
+    if not high > low:
+        raise ValueError("tps_range_V must be (low, high) with high > low")
+    span = headroom * adc.reference_V
+    margin = (1 - headroom) / 2 * adc.reference_V
+    channels = {}
+    for key, d, diode in (("epd", det.EPD365, _epd_diode()), ("bpw", det.BPW21, _bpw_diode())):
+        if not max_current_A[key] > 0:
+            raise ValueError(f"max_current_A[{key!r}] must be > 0")
+        channels[key] = Channel(d, Preamp(gain=1.0, bandwidth_hz=bandwidth_hz, offset_V=margin), "transimpedance",
+                                span / max_current_A[key], diode)
+    gain = span / (high - low)
+    channels["tps"] = Channel(det.TPS230, Preamp(gain=gain, bandwidth_hz=bandwidth_hz, bias_current_A=td.AMP_CURRENT_TPS_A,
+                                                 offset_V=margin - gain * low), "thermopile", 110e3)
+    return Electronics(**channels, adc=adc)
+
+
+def _tps_max_output_V():
+    return float(det.tps_output_V(det.tps_band_radiance(1999.0)))
+
+
+def digitise(adc_voltage_V, adc, analog_noise_V, rng, dither=False):
+    """Convert, ``adc.samples`` times, and average the codes: the reading as the processor gets it.
+
+    Parameters
+    ----------
+    adc_voltage_V : ndarray
+        Noise-free voltage at the ADC input.
+    analog_noise_V : ndarray or float
+        Rms of the analog noise at the ADC input, one conversion (broadcast against the voltage).
+    rng : numpy.random.Generator
+    dither : bool
+        Add Gaussian dither of LSB/2 rms before each conversion.
+
+    Returns
+    -------
+    ndarray
+        Mean code (0 ... 2^bits - 1) over the samples, same shape as ``adc_voltage_V``.
+    """
+    v = np.asarray(adc_voltage_V, dtype=float)[..., None]
+    sigma = np.asarray(analog_noise_V, dtype=float)[..., None]
+    if dither:
+        sigma = np.sqrt(sigma**2 + (adc.lsb_V / 2) ** 2)
+    samples = v + sigma * rng.standard_normal(v.shape[:-1] + (adc.samples,))
+    codes = np.clip(np.floor(samples / adc.lsb_V), 0, 2**adc.bits - 1)
+    return codes.mean(axis=-1)
+
+
+def code_to_adc_voltage_V(code, adc):
+    """Centre of the mean code's voltage interval."""
+    return (np.asarray(code) + 0.5) * adc.lsb_V
+
+
+def object_temperature_to_thermistor_ohm(temperature_C):
+    """The TPS 230's 100 kOhm NTC (beta 3964 K): R(T) = R25 exp(beta (1/T - 1/298.15)), Ohm."""
+    t = np.asarray(temperature_C, dtype=float) + ZERO_CELSIUS_K
+    return 100e3 * np.exp(3964.0 * (1.0 / t - 1.0 / ROOM_K))

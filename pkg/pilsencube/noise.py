@@ -1,0 +1,209 @@
+"""Noise budgets of the detector channels: the thesis's (eq. 4.3-4.11, appendix D.1) and a corrected one.
+
+Every term is an rms voltage at the preamplifier's input (across the photodiode's load R_in, or the
+thermopile's terminals). The thesis's convention is reproduced exactly, including what the book's
+errata lists: it adds NEP * sqrt(BW) (watts) to squared volts, treats the amplifier's bias current as
+rms noise, integrates densities over the -3 dB bandwidth, omits shot noise and the ADC, and credits
+16-sample averaging with halving the noise.
+"""
+import numpy as np
+
+from . import detectors as det
+from . import thesis_data as td
+from .constants import BOLTZMANN_J_K, ELEMENTARY_CHARGE_C, ZERO_CELSIUS_K
+from .electronics import THESIS_ELECTRONICS
+
+#: The thesis's Boltzmann constant (scripts D.1 use 1.3806e-23; eq. 4.7 quotes 1.3806488e-23).
+K_THESIS = 1.3806e-23
+TERMS = ("amplifier_voltage", "amplifier_current", "thermal", "shot", "detector", "adc_quantization")
+
+
+def _resolve(detector):
+    if isinstance(detector, det.Detector):
+        for key, d in det.DETECTORS.items():
+            if d is detector:
+                return key
+        raise ValueError(f"unknown detector {detector.name!r}")
+    key = str(detector).lower()
+    if key not in det.DETECTORS:
+        raise ValueError(f"detector must be EPD, BPW, TPS or a Detector, got {detector!r}")
+    return key
+
+
+def thesis_epd_two_impedance_V2(bandwidth_hz=td.BW_PHOTODIODE_HZ):
+    """Eq. (4.11) as scripts D.1.2-3 evaluate it: the largest of 4 x 4 cases (surface 5-65 deg C with its
+    R_sh, interior 278-338 K), V^2."""
+    tk = td.EPD_RSH_TEMPERATURE_C + ZERO_CELSIUS_K
+    t_in = (258.0 + 20.0 * np.arange(1, 5))[:, None]
+    rsh, rin = td.EPD_RSH_OHM, td.R_IN_EPD_OHM
+    uth2 = 4 * K_THESIS * bandwidth_hz * (tk / rsh + t_in / rin) / (1 / rsh + 1 / rin) ** 2
+    return float(uth2.max())
+
+
+def _thesis_budget(key, method, source_resistance_ohm):
+    bw = td.BW_TPS_HZ if key == "tps" else td.GBW_HZ / (1 + td.R2_OHM / td.R1_PHOTODIODE_OHM)
+    amp_v2 = (td.AMP_VOLTAGE_V_RTHZ * np.sqrt(bw)) ** 2
+    terms = dict.fromkeys(TERMS, 0.0)
+    if key == "tps":
+        terms["amplifier_current"] = td.AMP_CURRENT_TPS_A * source_resistance_ohm
+        terms["detector"] = det.TPS230.datasheet["noise_V_rtHz"] * np.sqrt(bw)
+    elif key == "bpw":
+        terms["amplifier_current"] = td.AMP_CURRENT_A * td.R_IN_BPW_OHM
+        terms["thermal"] = np.sqrt(4 * K_THESIS * td.NOISE_TEMPERATURE_K * bw * td.R_IN_BPW_OHM)
+        terms["detector"] = np.sqrt(det.BPW21.datasheet["nep_W_rtHz"] * np.sqrt(bw))  # W added to V^2: eq. 4.6 as printed
+    else:
+        rp = np.max(td.R_IN_EPD_OHM * td.EPD_RSH_OHM / (td.R_IN_EPD_OHM + td.EPD_RSH_OHM))
+        terms["amplifier_current"] = td.AMP_CURRENT_A * rp
+        if method == "two_impedances":
+            terms["thermal"] = np.sqrt(thesis_epd_two_impedance_V2(bw))
+        elif method == "nep":
+            terms["detector"] = np.sqrt(det.EPD365.datasheet["nep_W_rtHz"] * np.sqrt(bw))
+        else:
+            raise ValueError(f"method must be 'nep' or 'two_impedances', got {method!r}")
+    terms["amplifier_voltage"] = np.sqrt(amp_v2)
+    terms["total"] = float(np.sqrt(sum(terms[t] ** 2 for t in TERMS)))
+    terms["bandwidth_hz"] = bw
+    # Sec. 4.1: averaging 16 samples "reduces the noise power four times", i.e. halves the voltage.
+    terms["averaged"] = terms["total"] / 2
+    return terms
+
+
+def _corrected_budget(key, current_A, electronics, temperature_K, samples, dither):
+    channel = electronics.channel(key)
+    pre, adc = channel.preamp, electronics.adc
+    enbw = pre.noise_bandwidth_hz
+    current = np.asarray(current_A, dtype=float)
+    if key == "tps":
+        r_eff = channel.load_ohm  # the thermopile's own resistance R_TP
+    else:
+        r_sh = channel.diode.shunt_ohm(temperature_K) if channel.diode is not None else np.inf
+        r_eff = 1.0 / (1.0 / channel.load_ohm + 1.0 / r_sh)
+    terms = {
+        "amplifier_voltage": pre.voltage_noise_V_rtHz * np.sqrt(enbw),
+        "amplifier_current": pre.current_noise_A_rtHz * r_eff * np.sqrt(enbw),
+        "thermal": np.sqrt(4 * BOLTZMANN_J_K * temperature_K * r_eff * enbw),
+        "shot": np.sqrt(2 * ELEMENTARY_CHARGE_C * np.abs(current) * enbw) * r_eff if key != "tps" else 0.0 * current,
+        # The NEP is an optical power: through the responsivity it is a current, across R_eff a voltage.
+        # The thermopile's 40 nV/rtHz is the Johnson noise of R_TP, counted once, as "thermal".
+        "detector": (channel.detector.datasheet["nep_W_rtHz"] * np.sqrt(enbw) * channel.detector.datasheet["peak_A_W"] * r_eff
+                     if key != "tps" else 0.0),
+        "adc_quantization": adc.quantization_rms_V / pre.gain,
+    }
+    analog2 = sum(np.asarray(terms[t]) ** 2 for t in TERMS if t != "adc_quantization")
+    q2 = terms["adc_quantization"] ** 2
+    terms = {k: (np.broadcast_to(v, current.shape).astype(float) if current.ndim else float(v)) for k, v in terms.items()}
+    terms["analog"] = np.sqrt(analog2) + 0 * current
+    # Without dither a steady input gives the same code every time: averaging removes analog noise only.
+    terms["total"] = np.sqrt(analog2 / samples + q2 * (1 / samples if dither else 1.0)) + 0 * current
+    terms["single_sample"] = np.sqrt(analog2 + q2) + 0 * current
+    terms["noise_bandwidth_hz"] = enbw
+    terms["samples"] = samples
+    return terms
+
+
+def noise_budget(detector, current_A=0.0, convention="corrected", *, electronics=THESIS_ELECTRONICS,
+                 temperature_K=None, samples=None, dither=None, method="two_impedances",
+                 source_resistance_ohm=td.TPS_SCRIPT_CASES["0"][0]):
+    """Each noise term as an rms voltage at the preamplifier's input, V.
+
+    Parameters
+    ----------
+    detector : {"EPD", "BPW", "TPS"} or Detector
+    current_A : array_like
+        Photocurrent (shot noise); ignored for the TPS.
+    convention : {"thesis", "corrected"}
+        ``"thesis"``: eq. (4.6)/(4.11) and scripts D.1 as printed, the thesis's parameters (70 deg C
+        worst case, bandwidth BW); ``current_A``, ``electronics`` and ``temperature_K`` are ignored.
+        ``"corrected"``: densities integrated over the noise-equivalent bandwidth pi/2 * BW; the
+        amplifier's current noise sqrt(2 q I_b) (not I_b itself); Johnson noise of R_in || R_sh (or of
+        the thermopile's R_TP); shot noise 2qI; NEP as optical power (x responsivity x R); the ADC's
+        quantisation referred to the input, LSB / sqrt(12) / G; and 16-sample averaging, which without
+        dither reduces only the analog part.
+    electronics : Electronics
+        The channel (gain, bandwidth, load), corrected convention only.
+    temperature_K : float, optional
+        Noise temperature, corrected convention (default: the electronics' temperature).
+    samples, dither : optional
+        Averaging (default: the ADC's 16 samples) and dither (default: the electronics' setting).
+    method : {"two_impedances", "nep"}
+        Thesis convention, EPD only: eq. (4.11) or the NEP term.
+    source_resistance_ohm : float
+        Thesis convention, TPS only: the resistance scripts D.1.7-8 multiply the current by (the NTC
+        thermistor's at the object temperature: 163.9 kOhm for 15 deg C, 968.2 kOhm for -20 deg C).
+
+    Returns
+    -------
+    dict
+        ``amplifier_voltage``, ``amplifier_current``, ``thermal``, ``shot``, ``detector``,
+        ``adc_quantization`` and ``total`` (the noise of one averaged reading: the thesis's root sum of
+        squares, or the corrected one after averaging), V rms; plus ``averaged`` (thesis: total / 2)
+        or ``analog``, ``single_sample`` (corrected), and the bandwidth used.
+    """
+    key = _resolve(detector)
+    if convention == "thesis":
+        return _thesis_budget(key, method, source_resistance_ohm)
+    if convention != "corrected":
+        raise ValueError(f"convention must be 'thesis' or 'corrected', got {convention!r}")
+    if not np.all(np.isfinite(np.asarray(current_A, dtype=float))):
+        raise ValueError("current_A must be finite")
+    t = electronics.temperature_K if temperature_K is None else temperature_K
+    if not t > 0:
+        raise ValueError("temperature_K must be > 0")
+    n = electronics.adc.samples if samples is None else samples
+    if int(n) != n or n < 1:
+        raise ValueError("samples must be a whole number >= 1")
+    d = electronics.dither if dither is None else dither
+    return _corrected_budget(key, current_A, electronics, float(t), int(n), bool(d))
+
+
+def snr_db(signal_V, noise_V):
+    """20 log10(signal / noise)."""
+    return 20.0 * np.log10(np.asarray(signal_V, dtype=float) / np.asarray(noise_V, dtype=float))
+
+
+def thesis_snr_db(signal_V, total_noise_V):
+    """Eq. (4.10): 20 log10(U_sig / (U_n / 2)), the /2 for 16-sample averaging."""
+    return snr_db(signal_V, np.asarray(total_noise_V) / 2)
+
+
+C2_COLUMNS = {
+    # column -> (Table C.1 column, load, thesis EPD method)
+    "EPD albedo 2imp": (("EPD", "albedo"), td.R_IN_EPD_OHM, "two_impedances"),
+    "EPD albedo NEP": (("EPD", "albedo"), td.R_IN_EPD_OHM, "nep"),
+    "EPD sun 2imp": (("EPD", "sun"), td.R_IN_EPD_OHM, "two_impedances"),
+    "EPD sun NEP": (("EPD", "sun"), td.R_IN_EPD_OHM, "nep"),
+    "BPW albedo": (("BPW", "albedo"), td.R_IN_BPW_OHM, "two_impedances"),
+    "BPW sun": (("BPW", "sun"), td.R_IN_BPW_OHM, "two_impedances"),
+}
+
+
+def table_c2_snr_db():
+    """Table C.2 recomputed: scripts D.1.1-6 on Table C.1's currents (0-85 deg), dB, per column."""
+    out = {}
+    for column, ((name, source), load, method) in C2_COLUMNS.items():
+        budget = noise_budget(name, convention="thesis", method=method)
+        current = td.C1_CURRENT_A[(name, source)][:18]
+        out[column] = thesis_snr_db(current * load, budget["total"])
+    return out
+
+
+def angle_uncertainty_deg(angle_deg, reading, sigma):
+    """sigma_theta = sigma_reading / |d reading / d theta| on a grid of angles, deg.
+
+    Parameters
+    ----------
+    angle_deg : ndarray, shape (K,)
+        Increasing angles, deg.
+    reading : ndarray, shape (..., K)
+        The reading (any unit) at each angle.
+    sigma : array_like, broadcast to ``reading``
+        Its rms noise, same unit.
+
+    Returns
+    -------
+    ndarray
+        deg; infinite where the reading does not change with angle.
+    """
+    slope = np.gradient(np.asarray(reading, dtype=float), np.asarray(angle_deg, dtype=float), axis=-1)
+    with np.errstate(divide="ignore"):
+        return np.asarray(sigma) / np.abs(slope)

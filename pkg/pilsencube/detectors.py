@@ -368,15 +368,19 @@ def tps_output_V(weighted_band_radiance, sensor_temperature_K=298.15):
     return cal["volts_per_radiance"] * (np.asarray(weighted_band_radiance) - tps_band_radiance(sensor_temperature_K))
 
 
+def tps_output_for_temperature_V(temperature_C, sensor_temperature_K=298.15):
+    """Output for an apparent temperature: the calibrated curve of a full-field blackbody, V (clipped to 1-2000 K)."""
+    t = np.clip(np.asarray(temperature_C, dtype=float) + ZERO_CELSIUS_K, _TPS_TEMPERATURE_K[0], _TPS_TEMPERATURE_K[-1])
+    return tps_output_V(tps_band_radiance(t), sensor_temperature_K)
+
+
 def tps_apparent_temperature_C(output_V, sensor_temperature_K=298.15):
     """Invert the calibrated output curve: the full-field blackbody temperature giving ``output_V``, deg C.
 
     Within the datasheet's table (-20...120 deg C) this reproduces its values within the fit's
-    residual; outside, the same radiometric curve continues it (down to 1 K).
+    residual; outside, the same radiometric curve continues it, from 1 K to 2000 K (clipped there).
     """
     cal = tps_calibration(sensor_temperature_K)
     target = np.asarray(output_V, dtype=float) / cal["volts_per_radiance"] + tps_band_radiance(sensor_temperature_K)
     table = _tps_band_radiance_table()
-    if np.any(target > table[-1]):
-        raise ValueError("output_V above the 2000 K end of the calibration")
     return np.interp(target, table, _TPS_TEMPERATURE_K) - ZERO_CELSIUS_K

@@ -228,12 +228,12 @@ class Electronics:
         for key, field_name in (("epd", "epd_A"), ("bpw", "bpw_A"), ("tps", "tps_C")):
             channel = self.channel(key)
             value = getattr(readings, field_name)
-            signal = det.tps_output_V(det.tps_band_radiance(np.clip(value + ZERO_CELSIUS_K, 1.0, 2000.0))) if key == "tps" else value
+            signal = det.tps_output_for_temperature_V(value) if key == "tps" else value
             sigma = channel.preamp.gain * noise_budget(key, signal if key != "tps" else 0.0 * signal, electronics=self)["analog"]
             code = digitise(channel.adc_voltage_V(signal, self.temperature_K), self.adc, sigma, rng, self.dither)
             v_in = (code_to_adc_voltage_V(code, self.adc) - channel.preamp.offset_V) / channel.preamp.gain
             if key == "tps":
-                out[field_name] = det.tps_apparent_temperature_C(np.minimum(v_in, _tps_max_output_V()))
+                out[field_name] = det.tps_apparent_temperature_C(v_in)
             else:
                 out[field_name] = v_in / channel.load_ohm
         return Readings(**out)
@@ -284,10 +284,6 @@ def proposed_electronics(max_current_A, tps_range_V, bandwidth_hz=1e3, headroom=
     return Electronics(**channels, adc=adc)
 
 
-def _tps_max_output_V():
-    return float(det.tps_output_V(det.tps_band_radiance(1999.0)))
-
-
 def digitise(adc_voltage_V, adc, analog_noise_V, rng, dither=False):
     """Convert, ``adc.samples`` times, and average the codes: the reading as the processor gets it.
 
@@ -324,3 +320,18 @@ def object_temperature_to_thermistor_ohm(temperature_C):
     """The TPS 230's 100 kOhm NTC (beta 3964 K): R(T) = R25 exp(beta (1/T - 1/298.15)), Ohm."""
     t = np.asarray(temperature_C, dtype=float) + ZERO_CELSIUS_K
     return 100e3 * np.exp(3964.0 * (1.0 / t - 1.0 / ROOM_K))
+
+
+def electronics_for(readings, bandwidth_hz=1e3, margin=0.05, adc=ADC()):
+    """:func:`proposed_electronics` sized for a batch of ideal readings (the brightest and the darkest).
+
+    The photodiode stages take the largest current of the batch plus ``margin``; the thermopile stage
+    the range of its outputs, widened by ``margin`` of that range at both ends.
+    """
+    tps = det.tps_output_for_temperature_V(readings.tps_C)
+    low, high = float(tps.min()), float(tps.max())
+    pad = margin * (high - low)
+    return proposed_electronics(
+        {"epd": (1 + margin) * float(readings.epd_A.max()), "bpw": (1 + margin) * float(readings.bpw_A.max())},
+        (low - pad, high + pad), bandwidth_hz=bandwidth_hz, adc=adc,
+    )

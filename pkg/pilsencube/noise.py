@@ -157,8 +157,9 @@ def noise_budget(detector, current_A=0.0, convention="corrected", *, electronics
 
 
 def snr_db(signal_V, noise_V):
-    """20 log10(signal / noise)."""
-    return 20.0 * np.log10(np.asarray(signal_V, dtype=float) / np.asarray(noise_V, dtype=float))
+    """20 log10(signal / noise); -inf where the signal is 0."""
+    with np.errstate(divide="ignore"):
+        return 20.0 * np.log10(np.asarray(signal_V, dtype=float) / np.asarray(noise_V, dtype=float))
 
 
 def thesis_snr_db(signal_V, total_noise_V):
@@ -205,5 +206,51 @@ def angle_uncertainty_deg(angle_deg, reading, sigma):
         deg; infinite where the reading does not change with angle.
     """
     slope = np.gradient(np.asarray(reading, dtype=float), np.asarray(angle_deg, dtype=float), axis=-1)
-    with np.errstate(divide="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore"):
         return np.asarray(sigma) / np.abs(slope)
+
+
+def _clipped_input_V(channel, adc, signal, temperature_K):
+    """What the ADC can report of a signal, referred back to the preamp input (saturation included)."""
+    v = np.clip(channel.adc_voltage_V(signal, temperature_K), 0.0, adc.reference_V)
+    return (v - channel.preamp.offset_V) / channel.preamp.gain
+
+
+def photodiode_angle_uncertainty_deg(angle_deg, current_A, detector, convention="corrected",
+                                     electronics=THESIS_ELECTRONICS, method="two_impedances"):
+    """Angular uncertainty of one photodiode reading, sigma / |d reading / d theta|, deg.
+
+    Parameters
+    ----------
+    angle_deg, current_A : ndarray, shape (K,)
+        The current against angle (a Table C.1 column or the physical model's).
+    detector : {"EPD", "BPW"}
+    convention : {"thesis", "corrected"}
+        ``"thesis"``: reading I * R_in (linear), noise U_n / 2 of eq. (4.10). ``"corrected"``: the
+        reading the ``electronics`` deliver (diode clamp, ADC range) and the corrected budget's total.
+    """
+    key = _resolve(detector)
+    if key == "tps":
+        raise ValueError("detector must be a photodiode; use tps_angle_uncertainty_deg")
+    current = np.asarray(current_A, dtype=float)
+    if convention == "thesis":
+        load = td.R_IN_EPD_OHM if key == "epd" else td.R_IN_BPW_OHM
+        return angle_uncertainty_deg(angle_deg, current * load, noise_budget(key, convention="thesis", method=method)["averaged"])
+    channel = electronics.channel(key)
+    reading = _clipped_input_V(channel, electronics.adc, current, electronics.temperature_K)
+    return angle_uncertainty_deg(angle_deg, reading, noise_budget(key, current, electronics=electronics)["total"])
+
+
+def tps_angle_uncertainty_deg(angle_deg, apparent_C, convention="corrected", electronics=THESIS_ELECTRONICS):
+    """Angular uncertainty of the TPS reading against the Earth, deg.
+
+    ``"thesis"``: the output on the datasheet-calibrated curve at the apparent temperature, noise
+    8.3 uV / 2 (scripts D.1.7, eq. 4.10). ``"corrected"``: what the ``electronics`` deliver of the output
+    (a single-supply ADC cannot read the negative outputs of a scene colder than the sensor) and the
+    corrected budget's total.
+    """
+    output = det.tps_output_for_temperature_V(apparent_C)
+    if convention == "thesis":
+        return angle_uncertainty_deg(angle_deg, output, noise_budget("tps", convention="thesis")["averaged"])
+    reading = _clipped_input_V(electronics.tps, electronics.adc, output, electronics.temperature_K)
+    return angle_uncertainty_deg(angle_deg, reading, noise_budget("tps", electronics=electronics)["total"])

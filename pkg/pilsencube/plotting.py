@@ -133,3 +133,44 @@ def tps_apparent_temperature(angle_deg, thesis_C, physical_C, ax=None):
     ax.legend()
     ax.grid(alpha=0.3)
     return ax
+
+
+def noise_budget_bars(budgets, ax=None, terms=None):
+    """Horizontal stacked bars: each bar one budget, its length the total rms noise (uV), each segment
+    a term's share of the total variance."""
+    from .noise import TERMS
+
+    terms = TERMS if terms is None else terms
+    ax = _axes(ax)
+    labels = list(budgets)
+    left = np.zeros(len(labels))
+    colors = plt.get_cmap("tab10").colors
+    for i, term in enumerate(terms):
+        var = np.array([float(np.asarray(budgets[b].get(term, 0.0))) ** 2 for b in labels])
+        rss = np.array([sum(float(np.asarray(budgets[b].get(t, 0.0))) ** 2 for t in terms) for b in labels])
+        width = var / rss * np.sqrt(rss) * 1e6
+        ax.barh(labels, width, left=left, color=colors[i], label=term.replace("_", " "))
+        left += width
+    for y, total in enumerate(left):
+        ax.text(total, y, f" {total:.3g} µV", va="center", fontsize="small")
+    ax.set_xlabel("rms noise at the preamp input, one conversion (µV); segments: share of the variance")
+    ax.set_xlim(0, left.max() * 1.3)
+    ax.invert_yaxis()
+    ax.legend(fontsize="small", loc="lower right")
+    return ax
+
+
+def adc_voltage_vs_angle(angle_deg, curves, reference_V, ax=None, title=""):
+    """Voltage at the ADC against angle for several signal paths, with the ADC's range shaded."""
+    ax = _axes(ax)
+    for label, (volts, style) in curves.items():
+        ax.plot(angle_deg, volts, style, label=label)
+    ax.axhspan(0, reference_V, color="tab:green", alpha=0.08, label="ADC range")
+    ax.axhline(reference_V, color="tab:green", lw=0.8)
+    ax.axhline(0, color="tab:green", lw=0.8)
+    ax.set_xlabel("angle (°)")
+    ax.set_ylabel("voltage at the ADC (V)")
+    ax.set_title(title)
+    ax.legend(fontsize="small")
+    ax.grid(alpha=0.3)
+    return ax

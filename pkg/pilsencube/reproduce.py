@@ -86,8 +86,8 @@ def noise_records():
     return records
 
 
-def c1_physical_currents_A(altitude_km=600.0):
-    """The physical model's Table C.1: face 1's currents at 0, 5, ..., 90 deg.
+def c1_physical_currents_A(angle_deg=td.C1_ANGLE_DEG, altitude_km=600.0):
+    """The physical model's Table C.1: face 1's currents at ``angle_deg`` (default 0, 5, ..., 90 deg).
 
     Sun columns: the Sun at that angle from face 1's normal, no Earth albedo on face 1 (nadir
     behind the face). Albedo columns: nadir at that angle from face 1's normal, the Sun at the
@@ -96,9 +96,9 @@ def c1_physical_currents_A(altitude_km=600.0):
     Returns
     -------
     dict
-        ``(detector, source) -> ndarray`` of 19 currents, A.
+        ``(detector, source) -> ndarray`` of currents, one per angle, A.
     """
-    theta = np.radians(td.C1_ANGLE_DEG)
+    theta = np.radians(np.asarray(angle_deg, dtype=float))
     toward = np.stack([np.cos(theta), np.zeros_like(theta), np.sin(theta)], axis=-1)
     toward[np.abs(toward) < 1e-12] = 0.0  # cos(90 deg) exactly 0, not 6e-17
     sun_case = simulate(Scene(sun=toward, nadir=[-1.0, 0.0, 0.0], altitude_km=altitude_km))

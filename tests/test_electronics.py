@@ -1,0 +1,128 @@
+import numpy as np
+import pytest
+
+import pilsencube as pc
+from pilsencube import electronics as el
+from pilsencube.electronics import ADC, THESIS_ELECTRONICS as T, Preamp
+
+
+def test_thesis_preamp_gains_and_bandwidths():
+    assert T.bpw.preamp.gain == pytest.approx(4.3)
+    assert T.epd.preamp.bandwidth_hz == pytest.approx(83721, abs=0.5)
+    assert T.tps.preamp.bandwidth_hz == pytest.approx(892.3282, abs=1e-3)
+    assert T.bpw.preamp.noise_bandwidth_hz == pytest.approx(np.pi / 2 * 360e3 / 4.3)
+    with pytest.raises(ValueError, match="r1_ohm"):
+        Preamp.non_inverting(0.0)
+
+
+def test_adc():
+    adc = ADC()
+    assert adc.lsb_V == pytest.approx(2.5 / 4096)
+    assert adc.quantization_rms_V == pytest.approx(2.5 / 4096 / np.sqrt(12))
+
+
+def test_bpw_diode_meets_its_open_circuit_voltage():
+    assert T.bpw.diode.open_circuit_voltage_V(10e-6) == pytest.approx(0.400, abs=1e-6)
+
+
+def test_epd_diode_shunt_resistance():
+    d = T.epd.diode
+    assert d.shunt_ohm(298.15) == pytest.approx(200e9)
+    assert d.shunt_ohm(308.15) == pytest.approx(100e9)
+    # Zero-bias resistance n V_T / I_s equals the datasheet's shunt resistance.
+    assert el.thermal_voltage_V() / d.saturation_current_A == pytest.approx(200e9)
+
+
+@pytest.mark.parametrize("channel", [T.epd, T.bpw])
+def test_loaded_diode_solves_its_equation_and_clamps(channel):
+    current = np.geomspace(1e-9, 2e-3, 50)
+    v = channel.input_voltage_V(current)
+    d, r = channel.diode, channel.load_ohm
+    residual = v / r + d.saturation_current_A * np.expm1(v / el.thermal_voltage_V()) - current
+    np.testing.assert_allclose(residual, 0, atol=1e-9 * current.max())
+    assert np.all(np.diff(v) > 0)
+    assert np.all(v <= d.open_circuit_voltage_V(current) + 1e-12)
+    small = current * r < 1e-3
+    np.testing.assert_allclose(v[small], current[small] * r, rtol=0.05)
+
+
+def test_thesis_circuit_compresses_the_sunlit_bpw():
+    # 1.14 mA into 2.2 kOhm would be 2.5 V before the gain of 4.3; the diode holds it near 0.5 V.
+    linear = T.bpw.adc_voltage_V(1.14e-3, ideal=True)
+    real = T.bpw.adc_voltage_V(1.14e-3)
+    assert linear > 10 * T.adc.reference_V / 2.5 and real < T.adc.reference_V
+    assert real < 0.25 * linear
+
+
+def test_digitise_discreteness_and_clipping(rng):
+    adc = ADC()
+    quiet = el.digitise(np.full(1000, 1.0), adc, 0.0, rng)
+    assert np.all(quiet == np.floor(1.0 / adc.lsb_V))
+    over = el.digitise(np.full(100, 3.0), adc, 1e-3, rng)
+    under = el.digitise(np.full(100, -0.5), adc, 1e-3, rng)
+    assert np.all(over == 4095) and np.all(under == 0)
+    # Dither spreads one steady input over neighbouring codes; the mean then resolves below one LSB.
+    v = 1.0 + 0.3 * adc.lsb_V
+    dithered = el.digitise(np.full(4000, v), adc, 0.0, rng, dither=True)
+    assert len(np.unique(dithered)) > 3
+    assert code_mean_volts(dithered, adc) == pytest.approx(v, abs=0.05 * adc.lsb_V)
+
+
+def code_mean_volts(codes, adc):
+    return el.code_to_adc_voltage_V(codes.mean(), adc)
+
+
+def test_noisy_readings_are_discrete_and_clip_where_the_analysis_says(rng):
+    # One scene, 1000 draws: face 1 in full Sun, face 3 towards the Earth (thesis circuit).
+    scene = pc.Scene(sun=np.tile([1.0, 0, 0], (1000, 1)), nadir=[-1.0, 0, 0])
+    ideal = pc.simulate(pc.Scene(sun=[1.0, 0, 0], nadir=[-1.0, 0, 0]))
+    noisy = pc.simulate(scene, noise=T, rng=rng)
+    lsb_current = T.adc.lsb_V / T.adc.samples / T.epd.preamp.gain / T.epd.load_ohm
+    steps = np.diff(np.unique(noisy.epd_A[:, 0]))
+    np.testing.assert_allclose(steps / lsb_current, np.round(steps / lsb_current), atol=1e-6)  # multiples of LSB/16
+    # The photovoltaic clamp: the BPW reads far below its photocurrent, the EPD below too.
+    assert np.all(noisy.bpw_A[:, 0] < 0.3 * ideal.bpw_A[0])
+    assert np.all(noisy.epd_A[:, 0] < 0.8 * ideal.epd_A[0])
+    # The thermopile sees colder than itself: a negative output, clipped at code 0, reads ~25 deg C.
+    assert np.all(noisy.tps_C == noisy.tps_C[0, 0])
+    assert noisy.tps_C[0, 0] == pytest.approx(25.0, abs=0.1)
+
+
+def test_linear_circuit_clips_at_full_scale(rng):
+    # With a transimpedance stage sized for 0.1 mA, a 1.14 mA Sun drives the ADC to full scale.
+    e = el.proposed_electronics({"epd": 1e-6, "bpw": 1e-4}, (-2e-3, 1e-3))
+    scene = pc.Scene(sun=np.tile([1.0, 0, 0], (200, 1)), nadir=[-1.0, 0, 0])
+    noisy = pc.simulate(scene, noise=e, rng=rng)
+    full_scale = ((4095 + 0.5) * e.adc.lsb_V - e.bpw.preamp.offset_V) / e.bpw.load_ohm
+    assert np.all(noisy.bpw_A[:, 0] == pytest.approx(full_scale))
+
+
+def test_proposed_electronics_keeps_everything_in_range(rng):
+    ideal = pc.simulate(pc.Scene(sun=[1.0, 0, 0], nadir=[-1.0, 0, 0]))
+    e = el.proposed_electronics({"epd": 1.05 * ideal.epd_A.max(), "bpw": 1.05 * ideal.bpw_A.max()}, (-1.6e-3, 0.5e-3))
+    scene = pc.Scene(sun=np.tile([1.0, 0, 0], (500, 1)), nadir=[-1.0, 0, 0])
+    noisy = pc.simulate(scene, noise=e, rng=rng)
+    np.testing.assert_allclose(noisy.bpw_A.mean(axis=0), ideal.bpw_A, rtol=2e-3, atol=2e-7)
+    np.testing.assert_allclose(noisy.epd_A.mean(axis=0), ideal.epd_A, rtol=2e-3, atol=2e-9)
+    assert abs(noisy.tps_C.mean(axis=0)[2] - ideal.tps_C[2]) < 1.0  # the Earth-facing face
+
+
+def test_noise_needs_a_generator():
+    with pytest.raises(ValueError, match="rng"):
+        pc.simulate(pc.Scene(sun=[1.0, 0, 0], nadir=[-1.0, 0, 0]), noise=T)
+
+
+def test_seeded_noise_is_reproducible():
+    scene = pc.Scene(sun=[0.6, 0.8, 0], nadir=[0, 0, -1.0])
+    a = pc.simulate(scene, noise=T, rng=np.random.default_rng(7))
+    b = pc.simulate(scene, noise=T, rng=np.random.default_rng(7))
+    np.testing.assert_array_equal(a.epd_A, b.epd_A)
+
+
+def test_bad_channel_values():
+    with pytest.raises(ValueError, match="topology"):
+        el.Channel(T.bpw.detector, T.bpw.preamp, "magic", 1.0)
+    with pytest.raises(ValueError, match="load_ohm"):
+        el.Channel(T.bpw.detector, T.bpw.preamp, "photovoltaic", 0.0)
+    with pytest.raises(ValueError, match="tps_range_V"):
+        el.proposed_electronics({"epd": 1e-6, "bpw": 1e-3}, (1e-3, -1e-3))

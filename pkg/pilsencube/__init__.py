@@ -7,6 +7,7 @@ sources, detector models, the forward model ``simulate``, and the thesis's numbe
 from .geometry import FACE_NORMALS, azel_to_vector, incidence_angles_deg, vector_to_azel
 from .scene import Readings, Scene, simulate
 from .reproduce import reproduce
+from .attitude import Estimate, estimate
 
 __all__ = [
     "FACE_NORMALS",
@@ -17,5 +18,7 @@ __all__ = [
     "Readings",
     "simulate",
     "reproduce",
+    "estimate",
+    "Estimate",
 ]
 __version__ = "0.1.0"

@@ -87,3 +87,31 @@ C2_SNR_DB = {
 #: Cells of Table C.2 garbled in print, stored above as decoded: how they appear in the seed.
 C2_GARBLED = {("EPD sun 2imp", 20.0): "printed as 06'68: 89,90 upside down",
               ("EPD sun NEP", 20.0): "printed as 90'40: 90,40 with an apostrophe for the decimal comma"}
+
+# ---------------------------------------------------------------- appendix D.6: the quantisers
+
+#: Thresholds of the MATLAB quantisers at 0, 5, ..., 90 deg, in the units they use (uA, 1e-4 A, mA,
+#: deg C), as printed. Code k = 0 above the first, k = j + 1 within (T_j+1, T_j], k = 19 at or below the last.
+KVAEPDALB_UA = np.array([1.08, 1.076, 1.068, 1.046, 1.012, 0.9704, 0.9232, 0.874, 0.824, 0.779, 0.733, 0.682,
+                         0.627, 0.571, 0.514, 0.459, 0.405, 0.356, 0.311])
+KVAEPDSUN_UA = np.array([6.18, 6.16, 6.1, 6.0, 5.87, 5.49, 4.76, 3.89, 3.09, 2.29, 1.42, 0.684, 0.309, 0.199,
+                         0.119, 0.064, 0.0309, 0.00955, 0.000112])
+KVABPWALB_1E4A = np.array([2.66, 2.66, 2.64, 2.58, 2.5, 2.4, 2.28, 2.16, 2.04, 1.92, 1.81, 1.69, 1.55, 1.41, 1.27,
+                           1.13, 1.0, 0.879, 0.77])
+KVABPWSUN_MA = np.array([1.17, 1.16, 1.15, 1.13, 1.11, 1.04, 0.898, 0.734, 0.583, 0.432, 0.267, 0.129, 0.0583,
+                         0.0375, 0.0224, 0.0121, 0.00583, 0.0018, 0.00002])
+
+# ---------------------------------------------------------------- appendix D.5: the script's input set
+
+#: Script D.5's inputs (lines 29-48) as printed, and as the package reads them (typos fixed):
+#: ``epd3=1,42*10^-6`` (a comma: MATLAB makes it the list [1, 42e-6]), ``epd4=0.97*10^-60`` and
+#: ``bpw4=1.29*10^-40`` (exponents -6 and -4 with a stray 0).
+D5_TPS_C = np.array([9.64, -209.0, -270.0, -243.0, -191.0, -254.0])
+D5_EPD_A = np.array([1.03e-6, 5.9e-6, 1.42e-6, 0.97e-6, 3.3e-7, 5.6e-6])
+D5_BPW_A = np.array([2.54e-4, 1.12e-3, 8e-4, 1.29e-4, 8e-5, 1.09e-3])
+D5_TYPOS = {"epd3": "1,42*10^-6", "epd4": "0.97*10^-60", "bpw4": "1.29*10^-40"}
+#: The script's printed result (ch. 6): Sun and Earth angles, deg, and "no error in the Sun's position".
+D5_OUTPUT_DEG = {"ELsunEPD": -67.5, "ELsunBPW": -67.5, "ELalbedoEPD": 2.5, "ELalbedoBPW": 2.5, "AZsunEPD": 107.5,
+                 "AZsunBPW": 107.5, "AZalbedoEPD": 0.0, "AZalbedoBPW": 0.0, "AZalbedoTPS": 0.0}
+#: Table C.3: elevation for codes 0..19 of face 5 (+) or 6 (-), deg.
+C3_ELEVATION_DEG = np.array([90.0] + [90.0 - (5.0 * k - 2.5) for k in range(1, 19)] + [0.0])

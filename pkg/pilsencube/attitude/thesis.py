@@ -1,0 +1,83 @@
+"""The thesis's attitude algorithm (Karel 2013, sec. 5.3, script D.5, flow charts E.1-E.3), vectorised.
+
+Bugs of the MATLAB fixed here (each in the book's errata):
+
+* Equal readings on two faces: the DO-WHILE position search found the first match again; here ties go
+  deterministically to the lower face number.
+* The 2nd and 3rd Sun-position loops test ``epdpos1sun`` against ``tpspos4..6`` where ``epdpos2sun`` /
+  ``epdpos3sun`` are meant: here every face that sees the Earth is barred from the Sun.
+* A Sun face with no current still gets code 19 (90 deg) and the rules take it as lit (e.g. face 2 coded
+  19 gives azimuth 0 while the Sun is between faces 1 and 4): here code 19 counts as not lit.
+* No side face lit gives azimuth 270 in the script: here NaN (undetermined), as is everything when no
+  face is lit (eclipse for the Sun).
+* ``disp(tpspos4)`` where ``tpspos5`` is meant in the credibility report: here each face reports itself.
+"""
+import numpy as np
+
+from ..quantize import CODE_UNLIT, CODE_UNUSED, face_plane_angle_deg, quantizers_for
+from .common import SUN_ERROR_AT_LEAST, SUN_ERROR_AT_MOST, SUN_ERROR_NONE, Estimate, combine, face_split, strongest
+
+
+def _angle(code):
+    return face_plane_angle_deg(np.clip(code, 0, CODE_UNLIT))
+
+
+def azel_from_codes(codes):
+    """Sec. 5.3.2's rules (script D.5, lines on ``ELsunEPD`` and ``AZsunEPD``) on a code matrix (..., 6).
+
+    Elevation from face 5 (+) or 6 (-) with Table C.3, else 0. Azimuth: faces 1 and 2 lit -> beta(2);
+    1 and 4 -> 360 - beta(4); 1 only -> 0; 3 and 2 -> 180 - beta(2); 3 and 4 -> 180 + beta(4); 3 only -> 180;
+    2 only -> 90; 4 only -> 270; beta = 90 deg - bin centre. A face counts as lit when its code is 0-18.
+
+    Returns
+    -------
+    az_deg, el_deg : ndarray, NaN where no face is lit (azimuth: where no side face is lit).
+    """
+    k = np.asarray(codes)
+    lit = k < CODE_UNLIT
+    el = np.where(lit[..., 4], _angle(k[..., 4]), np.where(lit[..., 5], -_angle(k[..., 5]), 0.0))
+    x1, y2, x3, y4 = lit[..., 0], lit[..., 1], lit[..., 2], lit[..., 3]
+    b2, b4 = _angle(k[..., 1]), _angle(k[..., 3])
+    az = np.select(
+        [x1 & y2, x1 & y4, x1, x3 & y2, x3 & y4, x3, y2, y4],
+        [b2, 360.0 - b4, 0.0 * b2, 180.0 - b2, 180.0 + b4, 180.0 + 0 * b2, 90.0 + 0 * b2, 270.0 + 0 * b2],
+        default=np.nan,
+    ) % 360.0
+    none = ~np.any(lit, axis=-1)
+    return az, np.where(none, np.nan, el)
+
+
+def thesis_codes(readings, quantizers):
+    """The five code matrices of script D.5 and the credibility report (flow chart E.3)."""
+    epd, bpw, tps = readings.epd_A, readings.bpw_A, readings.tps_C
+    earth_used, earth_other, sun_candidate = face_split(tps)
+    codes = {}
+    for name, values, sun_q, alb_q in (("EPD", epd, quantizers["epd_sun"], quantizers["epd_albedo"]),
+                                        ("BPW", bpw, quantizers["bpw_sun"], quantizers["bpw_albedo"])):
+        sun_faces = strongest(values, sun_candidate)
+        codes[f"{name}sun"] = np.where(sun_faces, sun_q.code(values), CODE_UNUSED)
+        codes[f"{name}albedo"] = np.where(earth_used, alb_q.code(values), CODE_UNUSED)
+    tps_codes = quantizers["tps"].code(tps)
+    codes["TPSalbedo"] = np.where(earth_used, tps_codes, CODE_UNUSED)
+    # E.3 / D.5: a face that sees the Earth but was not used for it may carry albedo. TPS code below the
+    # EPD's Sun code: the script prints "at most"; otherwise "at least"; the angle is azimut(TPS code).
+    sun_code = quantizers["epd_sun"].code(epd)
+    kind = np.where(earth_other, np.where(tps_codes < sun_code, SUN_ERROR_AT_MOST, SUN_ERROR_AT_LEAST), SUN_ERROR_NONE)
+    error_deg = np.where(earth_other, face_plane_angle_deg(tps_codes), np.nan)
+    return codes, kind, error_deg
+
+
+def thesis_estimate(readings, model="published"):
+    """The thesis's algorithm on a batch of readings; see :func:`pilsencube.estimate`."""
+    codes, kind, error_deg = thesis_codes(readings, quantizers_for(model))
+    per = {
+        "sun_epd": azel_from_codes(codes["EPDsun"]),
+        "sun_bpw": azel_from_codes(codes["BPWsun"]),
+        "earth_epd": azel_from_codes(codes["EPDalbedo"]),
+        "earth_bpw": azel_from_codes(codes["BPWalbedo"]),
+        "earth_tps": azel_from_codes(codes["TPSalbedo"]),
+    }
+    sun = combine([per["sun_epd"], per["sun_bpw"]])
+    earth = combine([per["earth_epd"], per["earth_bpw"], per["earth_tps"]])
+    return Estimate(sun_az=sun[0], sun_el=sun[1], earth_az=earth[0], earth_el=earth[1], per_detector=per,
+                    codes=codes, sun_error_kind=kind, sun_error_deg=error_deg, method="thesis")

@@ -1,0 +1,192 @@
+"""5 deg quantisation, 5-bit codes and the 30-bit unique vector (Karel 2013, sec. 5.3.4, appendix D.6).
+
+A reading is turned into the code of the 5 deg bin of its angle of incidence: k = 0 for a reading
+above the 0 deg value ("0 deg"), k = 1 for 0-5 deg, ..., k = 18 for 85-90 deg and k = 19 at or
+below the 90 deg value. Six codes side by side, face 1 in the most significant bits, make the 30-bit
+unique vector; 11111 (31) marks a face not lit or not used.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import thesis_data as td
+
+N_STATES = 20
+CODE_UNLIT = 19
+CODE_UNUSED = 0b11111
+BIN_DEG = 5.0
+
+
+@dataclass(frozen=True)
+class Quantizer:
+    """A reading-to-code table: 19 thresholds, the readings at 0, 5, ..., 90 deg (non-increasing).
+
+    Attributes
+    ----------
+    name : str
+    thresholds : ndarray, shape (19,)
+        In the reading's unit (A, or deg C for the TPS).
+    unit : str
+    note : str
+        Where the thresholds come from and any quirk they carry.
+    """
+
+    name: str
+    thresholds: np.ndarray
+    unit: str
+    note: str = ""
+
+    def __post_init__(self):
+        t = np.asarray(self.thresholds, dtype=float)
+        if t.shape != (N_STATES - 1,):
+            raise ValueError(f"thresholds must have 19 values (0, 5, ..., 90 deg), got shape {t.shape}")
+        if not np.all(np.isfinite(t)) or np.any(np.diff(t) > 0):
+            raise ValueError("thresholds must be finite and non-increasing with angle")
+        t.setflags(write=False)
+        object.__setattr__(self, "thresholds", t)
+
+    def code(self, reading):
+        """Code 0...19 of each reading (D.6): the number of thresholds at or above it."""
+        x = np.asarray(reading, dtype=float)[..., None]
+        return np.sum(self.thresholds >= x, axis=-1).astype(np.int64)
+
+
+def bin_center_deg(code):
+    """Centre of a code's angle-of-incidence bin: 0 for k = 0, 5k - 2.5 for k = 1...18, 90 for k = 19."""
+    k = np.asarray(code)
+    _check_codes(k, allow_unused=False)
+    return np.where(k == 0, 0.0, np.where(k == CODE_UNLIT, 90.0, BIN_DEG * k - BIN_DEG / 2))
+
+
+def face_plane_angle_deg(code):
+    """The thesis's ``azimut``/``elevace`` of a code: 90 deg minus the bin centre (Table C.3).
+
+    The angle of the source above the face's plane: the elevation when the face is 5 or 6, and the
+    azimuth offset when it is 2 or 4 (sec. 5.3.2's worked examples only agree with Table C.3 this way).
+    """
+    return 90.0 - bin_center_deg(code)
+
+
+def _check_codes(k, allow_unused=True):
+    valid = (k >= 0) & (k < N_STATES)
+    if allow_unused:
+        valid |= k == CODE_UNUSED
+    if not np.all(valid):
+        bad = np.unique(np.asarray(k)[~valid])
+        raise ValueError(f"codes must be 0-19{' or 31 (unused)' if allow_unused else ''}, got {bad.tolist()}")
+
+
+def pack(codes):
+    """Six 5-bit codes (..., 6), face 1 first, into the 30-bit unique vector (...); face 1 in bits 29-25."""
+    k = np.asarray(codes)
+    if k.shape[-1:] != (6,) or not np.issubdtype(k.dtype, np.integer):
+        raise ValueError(f"codes must be integers of shape (..., 6), got {k.dtype} {k.shape}")
+    _check_codes(k)
+    shifts = 5 * np.arange(5, -1, -1)
+    return np.sum(k.astype(np.int64) << shifts, axis=-1)
+
+
+def unpack(vector):
+    """The 30-bit unique vector(s) back into six codes (..., 6), face 1 first."""
+    v = np.asarray(vector)
+    if not np.issubdtype(v.dtype, np.integer):
+        raise ValueError(f"vector must be integers, got {v.dtype}")
+    if np.any((v < 0) | (v >= 1 << 30)):
+        raise ValueError("vector must fit in 30 bits (0 ... 0x3FFFFFFF)")
+    codes = (v.astype(np.int64)[..., None] >> (5 * np.arange(5, -1, -1))) & 0b11111
+    _check_codes(codes)
+    return codes
+
+
+def as_bits(codes):
+    """Codes (..., 6) as the strings the MATLAB prints, e.g. '00100 10011 11111 ...'."""
+    k = np.asarray(codes)
+    return np.vectorize(lambda c: format(int(c), "05b"))(k)
+
+
+def _scaled(name, values, scale, unit, note):
+    return Quantizer(name, np.asarray(values) * scale, unit, note)
+
+
+#: The thesis's quantisers (appendix D.6), quirks included.
+THESIS_QUANTIZERS = {
+    "epd_sun": _scaled("kvaepdsun", td.KVAEPDSUN_UA, 1e-6, "A",
+                       "Table C.1 EPD Sun column; the 90 deg threshold is 0.000112 uA instead of 0."),
+    "epd_albedo": _scaled("kvaepdalb", td.KVAEPDALB_UA, 1e-6, "A",
+                          "Table C.1 EPD albedo column with more digits at 5-30 deg (1.076, 1.068, 1.046, 1.012, 0.9704, 0.9232)."),
+    "bpw_sun": _scaled("kvabpwsun", td.KVABPWSUN_MA, 1e-3, "A",
+                       "Table C.1 BPW Sun column, but 0.898 mA at 30 deg where the table says 0.868; 90 deg threshold 2e-5 mA."),
+    "bpw_albedo": _scaled("kvabpwalb", td.KVABPWALB_1E4A, 1e-4, "A",
+                          "Table C.1 BPW albedo column; 0 and 5 deg are both 2.66, so the 0-5 deg bin is empty."),
+    "tps": Quantizer("kvatps", td.KVATPS_THRESHOLDS_C, "degC", "Script D.4's curve at 0, 5, ..., 90 deg."),
+}
+
+
+def quantizer_from_values(name, values, unit, note=""):
+    """A quantiser from a detector model's readings at 0, 5, ..., 90 deg.
+
+    Readings that rise with angle where a model is flat (numerical noise) are clipped to keep the table
+    non-increasing, the way a table built from measurements would be.
+    """
+    v = np.minimum.accumulate(np.asarray(values, dtype=float))
+    return Quantizer(name, v, unit, note)
+
+
+def model_curves(model):
+    """Readings against angle from a forward model: what quantisers and the vector estimator invert.
+
+    Parameters
+    ----------
+    model : {"thesis", "physical"}
+
+    Returns
+    -------
+    dict
+        ``"epd_sun"``, ``"epd_albedo"``, ``"bpw_sun"``, ``"bpw_albedo"``: (angle_deg 0..90 in 1 deg steps,
+        current A); ``"tps"``: (angle between face normal and nadir 0..180 deg, apparent temperature deg C,
+        the Sun hidden). Albedo: the Sun at the zenith below the cube, 600 km.
+    """
+    return _model_curves(model)
+
+
+from functools import lru_cache  # noqa: E402
+
+
+@lru_cache(maxsize=2)
+def _model_curves(model):
+    from .reproduce import c1_physical_currents_A
+    from .scene import Scene, simulate
+
+    if model not in ("thesis", "physical"):
+        raise ValueError(f"model must be 'thesis' or 'physical', got {model!r}")
+    angle = np.arange(0.0, 90.5, 1.0)
+    theta = np.radians(angle)
+    toward = np.stack([np.cos(theta), np.zeros_like(theta), np.sin(theta)], -1)
+    toward[np.abs(toward) < 1e-12] = 0.0
+    if model == "physical":
+        currents = c1_physical_currents_A(angle)
+    else:
+        sun = simulate(Scene(sun=toward, nadir=[-1.0, 0.0, 0.0]), model="thesis")
+        alb = simulate(Scene(sun=-toward, nadir=toward), model="thesis")
+        currents = {("EPD", "sun"): sun.epd_A[:, 0], ("BPW", "sun"): sun.bpw_A[:, 0],
+                    ("EPD", "albedo"): alb.epd_A[:, 0], ("BPW", "albedo"): alb.bpw_A[:, 0]}
+    wide = np.arange(0.0, 180.5, 1.0)
+    t = np.radians(wide)
+    nadir = np.stack([np.cos(t), np.zeros_like(t), np.sin(t)], -1)
+    nadir[np.abs(nadir) < 1e-12] = 0.0
+    tps = simulate(Scene(sun=nadir, nadir=nadir), model=model).tps_C[:, 0]
+    out = {f"{d.lower()}_{s}": (angle, currents[(d, s)]) for (d, s) in currents}
+    out["tps"] = (wide, tps)
+    return out
+
+
+@lru_cache(maxsize=3)
+def quantizers_for(model):
+    """Quantisers for ``"published"`` (appendix D.6 as printed), or generated from ``"thesis"`` or ``"physical"``."""
+    if model == "published":
+        return THESIS_QUANTIZERS
+    curves = model_curves(model)
+    units = {"tps": "degC"}
+    return {key: quantizer_from_values(f"{key} ({model} model)", values[::5][:19] if key != "tps" else values[:91:5],
+                                       units.get(key, "A"), f"generated from the {model} model at 0, 5, ..., 90 deg")
+            for key, (angles, values) in curves.items()}

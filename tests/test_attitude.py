@@ -1,0 +1,129 @@
+import numpy as np
+import pytest
+
+import pilsencube as pc
+from pilsencube import detectors as det
+from pilsencube import thesis_data as td
+from pilsencube.attitude.common import SUN_ERROR_AT_LEAST, SUN_ERROR_AT_MOST, angular_error_deg
+from pilsencube.attitude.thesis import azel_from_codes
+from conftest import random_unit_vectors
+
+
+def _thesis_table_readings(sun):
+    """The issue's construction: Table C.1 Sun columns on the lit faces, the Earth in the -X-Y-Z corner
+    (albedo columns on faces 3, 4, 6), the D.4 curve for every face's TPS."""
+    sun = np.atleast_2d(sun) / np.linalg.norm(np.atleast_2d(sun), axis=-1, keepdims=True)
+    nadir = -np.ones(3) / np.sqrt(3)
+    sun_deg = np.degrees(np.arccos(np.clip(sun @ pc.FACE_NORMALS.T, -1, 1)))
+    nadir_deg = np.degrees(np.arccos(np.clip(nadir @ pc.FACE_NORMALS.T, -1, 1)))
+    albedo_faces = np.array([0, 0, 1, 1, 0, 1], dtype=bool)
+    out = {}
+    for name in ("EPD", "BPW"):
+        albedo = np.where(albedo_faces, det.thesis_current_A(name, "albedo", np.minimum(nadir_deg, 90)), 0.0)
+        out[name] = det.thesis_current_A(name, "sun", sun_deg) + albedo
+    tps = np.broadcast_to(det.thesis_tps_temperature_C(nadir_deg), sun_deg.shape)
+    return pc.Readings(epd_A=out["EPD"], bpw_A=out["BPW"], tps_C=tps)
+
+
+def test_sun_azimuth_from_the_thesis_tables():
+    az = np.arange(5.0, 86.0, 1.0)
+    e = pc.estimate(_thesis_table_readings(pc.azel_to_vector(az, 0.0)))
+    assert np.all(np.abs(e.sun_az - az) <= 2.6)
+    assert np.all(e.sun_el == 0)
+    for key in ("sun_epd", "sun_bpw"):
+        assert np.all(np.abs(e.per_detector[key][0] - az) <= 3.0 + 1e-9)
+
+
+def test_sun_elevation_from_the_thesis_tables():
+    el = np.arange(0.0, 86.0, 1.0)
+    e = pc.estimate(_thesis_table_readings(pc.azel_to_vector(0.0, el)))
+    assert np.all(np.abs(e.sun_el - el) <= 2.6)
+    assert np.all(e.sun_az == 0)
+
+
+def test_earth_from_the_thesis_tables():
+    e = pc.estimate(_thesis_table_readings(pc.azel_to_vector(45.0, 20.0)))
+    # The rules read the azimuth off face 4 (360 - beta is not the rule for faces 3, 4: 180 + beta).
+    assert np.isfinite(e.earth_az[0]) and np.isfinite(e.earth_el[0])
+    assert angular_error_deg(e.earth_vector, -np.ones(3))[0] < 15
+    assert 180 <= e.earth_az[0] <= 270 and e.earth_el[0] < 0
+
+
+def test_script_d5_reproduced():
+    r = pc.Readings(epd_A=td.D5_EPD_A, bpw_A=td.D5_BPW_A, tps_C=td.D5_TPS_C)
+    e = pc.estimate(r)
+    got = {
+        "ELsunEPD": e.per_detector["sun_epd"][1], "AZsunEPD": e.per_detector["sun_epd"][0],
+        "ELsunBPW": e.per_detector["sun_bpw"][1], "AZsunBPW": e.per_detector["sun_bpw"][0],
+        "ELalbedoEPD": e.per_detector["earth_epd"][1], "AZalbedoEPD": e.per_detector["earth_epd"][0],
+        "ELalbedoBPW": e.per_detector["earth_bpw"][1], "AZalbedoBPW": e.per_detector["earth_bpw"][0],
+        "AZalbedoTPS": e.per_detector["earth_tps"][0],
+    }
+    for name, value in td.D5_OUTPUT_DEG.items():
+        assert float(got[name]) == pytest.approx(value), name
+    assert np.all(e.sun_error_kind == 0)  # "the Sun's position is computed without error"
+
+
+def test_rules_on_codes():
+    unused = 31
+    def run(codes):
+        return [float(x) for x in azel_from_codes(np.array(codes))]
+    assert run([6, 12, unused, unused, 19, unused]) == [32.5, 0.0]  # faces 1, 2: beta(2)
+    assert run([6, unused, unused, 12, unused, unused]) == [360 - 32.5, 0.0]
+    assert run([unused, 12, 6, unused, unused, unused]) == [180 - 32.5, 0.0]
+    assert run([unused, unused, 6, 12, unused, unused]) == [180 + 32.5, 0.0]
+    assert run([5, unused, unused, unused, unused, unused])[0] == 0
+    assert run([unused, 5, unused, unused, unused, unused])[0] == 90
+    assert run([unused, unused, unused, 5, unused, unused])[0] == 270
+    assert run([5, unused, unused, unused, unused, 7]) == [0.0, -(90 - 32.5)]
+    az, el = run([unused, unused, unused, unused, 1, unused])  # only the top face: azimuth undetermined
+    assert np.isnan(az) and el == 87.5
+    assert all(np.isnan(run([19, 19, unused, unused, unused, unused])))  # code 19 is not lit
+
+
+def test_eclipse_leaves_the_sun_undetermined(rng):
+    nadir = random_unit_vectors(rng, 50)
+    r = pc.simulate(pc.Scene(sun=nadir, nadir=nadir), model="thesis")
+    e = pc.estimate(r)
+    assert np.all(np.isnan(e.sun_az)) and np.all(np.isnan(e.sun_el))
+    assert np.all(np.isfinite(e.earth_el))
+
+
+def test_credibility_report_on_a_face_that_sees_the_earth():
+    # With the thesis's D.4 curve a face at 89 deg or more from nadir never reads above -202.4 deg C, so at
+    # most two side faces see the Earth and the report never fires; the physical model's TPS sees the
+    # Earth up to 90 deg + rho: faces 1-4 all warmer than -202.4 with the Earth below face 6.
+    nadir = pc.azel_to_vector(20.0, -60.0)
+    r = pc.simulate(pc.Scene(sun=pc.azel_to_vector(180.0, 10.0), nadir=nadir), model="physical")
+    e = pc.estimate(r)
+    other = (e.sun_error_kind != 0)
+    assert other.sum() >= 1
+    assert set(np.unique(e.sun_error_kind[other])) <= {SUN_ERROR_AT_LEAST, SUN_ERROR_AT_MOST}
+    assert np.all(np.isfinite(e.sun_error_deg[other])) and np.all(np.isnan(e.sun_error_deg[~other]))
+
+
+@pytest.mark.parametrize("method", ["thesis", "vector"])
+def test_estimates_are_batched(method, rng):
+    shape = (4, 5)
+    scene = pc.Scene(sun=random_unit_vectors(rng, 20).reshape(shape + (3,)), nadir=random_unit_vectors(rng, 20).reshape(shape + (3,)))
+    e = pc.estimate(pc.simulate(scene, model="thesis"), method=method, model="thesis")
+    assert e.sun_az.shape == e.earth_el.shape == shape
+
+
+def test_vector_method_beats_the_thesis_on_the_thesis_model(rng):
+    n = 2000
+    sun, nadir = random_unit_vectors(rng, n), random_unit_vectors(rng, n)
+    r = pc.simulate(pc.Scene(sun=sun, nadir=nadir), model="thesis")
+    err_t = angular_error_deg(pc.estimate(r, "thesis", "thesis").earth_vector, nadir)
+    err_v = angular_error_deg(pc.estimate(r, "vector", "thesis").earth_vector, nadir)
+    assert np.nanmedian(err_v) < np.nanmedian(err_t)
+
+
+def test_bad_arguments():
+    r = pc.Readings(epd_A=np.zeros(6), bpw_A=np.zeros(6), tps_C=np.zeros(6))
+    with pytest.raises(ValueError, match="method"):
+        pc.estimate(r, method="guess")
+    with pytest.raises(ValueError, match="model"):
+        pc.estimate(r, model="other")
+    with pytest.raises(ValueError, match="readings"):
+        pc.estimate({"epd_A": 1})

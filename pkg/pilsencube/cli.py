@@ -1,4 +1,9 @@
-"""``pilsencube`` command line: a thin wrapper over the API."""
+"""``pilsencube`` command line: a thin wrapper over the API.
+
+    pilsencube reproduce [--json]          every thesis number next to the package's value
+    pilsencube lut --c FILE [--rule R]     write the on-board look-up tables as a C99 header
+    pilsencube decode HEX [HEX ...] [--json]   azimuth and elevation of 30-bit unique vectors
+"""
 import argparse
 import json
 import sys
@@ -6,19 +11,85 @@ import sys
 from .reproduce import format_table, reproduce
 
 
+class CliError(Exception):
+    pass
+
+
+def _parse_vector(text):
+    digits = text[2:] if text.lower().startswith("0x") else text
+    if not digits or any(c not in "0123456789abcdefABCDEF" for c in digits):
+        raise CliError(f"{text!r} is not a hexadecimal number")
+    value = int(digits, 16)
+    if value >= 1 << 30:
+        raise CliError(f"{text!r} has more than 30 bits (largest is 0x3FFFFFFF)")
+    codes = [(value >> (5 * (5 - face))) & 31 for face in range(6)]
+    bad = [(face + 1, c) for face, c in enumerate(codes) if 20 <= c <= 30]
+    if bad:
+        raise CliError(f"{text!r}: " + ", ".join(f"face {f} has code {c} (valid: 0-19, or 31 for not used)" for f, c in bad))
+    return value, codes
+
+
+def _decode(vectors, as_json, rule):
+    import numpy as np
+
+    from .lut import UNDEFINED, lookup_cdeg
+
+    parsed = [_parse_vector(v) for v in vectors]
+    az, el = lookup_cdeg(np.array([p[0] for p in parsed], dtype=np.int64), rule)
+    out = []
+    for text, (value, codes), a, e in zip(vectors, parsed, az, el):
+        out.append({
+            "vector": f"0x{value:08X}",
+            "codes": codes,
+            "azimuth_deg": None if a == UNDEFINED else a / 100,
+            "elevation_deg": None if e == UNDEFINED else e / 100,
+        })
+    if as_json:
+        json.dump(out, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+        return
+    for rec in out:
+        az_txt = "undetermined" if rec["azimuth_deg"] is None else f"{rec['azimuth_deg']:.1f}°"
+        el_txt = "undetermined" if rec["elevation_deg"] is None else f"{rec['elevation_deg']:.1f}°"
+        codes = " ".join(f"{c:2d}" for c in rec["codes"])
+        print(f"{rec['vector']}  codes [{codes}]  azimuth {az_txt}  elevation {el_txt}")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="pilsencube", description="PilsenCUBE optical attitude tools")
     sub = parser.add_subparsers(dest="command", required=True)
     rep = sub.add_parser("reproduce", help="every thesis number next to the package's value")
     rep.add_argument("--json", action="store_true", help="print a JSON list of records")
+    lut = sub.add_parser("lut", help="write the on-board look-up tables as a C99 header")
+    lut.add_argument("--c", metavar="FILE", required=True, help="header file to write")
+    lut.add_argument("--rule", choices=("thesis", "vector"), default="thesis")
+    dec = sub.add_parser("decode", help="azimuth and elevation of 30-bit unique vectors (hex)")
+    dec.add_argument("vectors", nargs="+", metavar="HEX")
+    dec.add_argument("--json", action="store_true")
+    dec.add_argument("--rule", choices=("thesis", "vector"), default="thesis")
     args = parser.parse_args(argv)
-    if args.command == "reproduce":
-        records = reproduce()
-        if args.json:
-            json.dump([r.as_dict() for r in records], sys.stdout, indent=1, allow_nan=True)
-            sys.stdout.write("\n")
-        else:
-            print(format_table(records))
+    try:
+        if args.command == "reproduce":
+            records = reproduce()
+            if args.json:
+                json.dump([r.as_dict() for r in records], sys.stdout, indent=1, allow_nan=True)
+                sys.stdout.write("\n")
+            else:
+                print(format_table(records))
+        elif args.command == "lut":
+            from .lut import c_header
+
+            try:
+                with open(args.c, "w") as fh:
+                    fh.write(c_header(args.rule))
+            except OSError as exc:
+                raise CliError(f"cannot write {args.c}: {exc.strerror}") from None
+            print(f"wrote {args.c}")
+        elif args.command == "decode":
+            _decode(args.vectors, args.json, args.rule)
+    except CliError as exc:
+        print(f"pilsencube {args.command}: error: {exc}", file=sys.stderr)
+        return 2
     return 0
 
 

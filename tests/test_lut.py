@@ -1,0 +1,122 @@
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from pilsencube import lut
+from pilsencube import quantize as q
+from pilsencube import thesis_data as td
+from pilsencube.attitude.thesis import azel_from_codes
+from pilsencube.cli import main
+
+C_PROGRAM = r"""
+#include <stdio.h>
+#include "pilsencube_lut.h"
+
+int main(void)
+{
+    unsigned i;
+    unsigned long v;
+    for (i = 0; i < 1024u; ++i) {
+        printf("%d\n", (int)pc_azimuth_lut[i]);
+    }
+    for (i = 0; i < 20u; ++i) {
+        printf("%d\n", (int)pc_elevation_lut[i]);
+    }
+    while (scanf("%lx", &v) == 1) {
+        printf("%ld %ld\n", (long)pc_azimuth_cdeg((uint32_t)v), (long)pc_elevation_cdeg((uint32_t)v));
+    }
+    return 0;
+}
+"""
+
+
+def _random_vectors(rng, n):
+    codes = rng.integers(0, 20, size=(n, 6))
+    codes[rng.random((n, 6)) < 0.4] = q.CODE_UNUSED
+    return q.pack(codes), codes
+
+
+def test_tables_are_generated_from_the_rules():
+    el = lut.elevation_table_deg()
+    np.testing.assert_allclose(el, td.C3_ELEVATION_DEG)
+    az = lut.azimuth_table_deg("thesis")
+    assert az.size <= 1024
+    np.testing.assert_allclose(az[5, :19], q.face_plane_angle_deg(np.arange(19)))  # both lit: beta(code_y)
+    assert az[19, 7] == 90 and az[7, 19] == 0 and np.isnan(az[19, 19]) and np.isnan(az[25, 3])
+    assert np.nanmax(lut.azimuth_table_deg("vector")) <= 90
+
+
+@pytest.mark.parametrize("rule", lut.RULES)
+def test_lookup_matches_the_algorithm(rule, rng):
+    vectors, codes = _random_vectors(rng, 5000)
+    az, el = lut.lookup_cdeg(vectors, rule)
+    if rule == "thesis":
+        ref_az, ref_el = azel_from_codes(codes)
+        np.testing.assert_array_equal(az, lut.to_cdeg(ref_az))
+        np.testing.assert_array_equal(el, lut.to_cdeg(ref_el))
+    else:
+        assert np.all((az == lut.UNDEFINED) | ((az >= 0) & (az < 36000)))
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc (Debian's build-essential)")
+@pytest.mark.parametrize("rule", lut.RULES)
+def test_c_header_compiles_and_matches_python(tmp_path, rule, rng):
+    header = tmp_path / "pilsencube_lut.h"
+    assert main(["lut", "--c", str(header), "--rule", rule]) == 0
+    source = tmp_path / "check.c"
+    source.write_text(C_PROGRAM)
+    exe = tmp_path / "check"
+    subprocess.run(["gcc", "-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror", "-I", str(tmp_path), str(source), "-o", str(exe)],
+                   check=True, capture_output=True, text=True)
+    vectors, _ = _random_vectors(rng, 3000)
+    run = subprocess.run([str(exe)], input="\n".join(f"{int(v):x}" for v in vectors), capture_output=True, text=True, check=True)
+    lines = run.stdout.split("\n")
+    np.testing.assert_array_equal(np.array(lines[:1024], dtype=int), lut.to_cdeg(lut.azimuth_table_deg(rule)).ravel())
+    np.testing.assert_array_equal(np.array(lines[1024:1044], dtype=int), lut.to_cdeg(lut.elevation_table_deg()))
+    c_results = np.array([line.split() for line in lines[1044:] if line], dtype=int)
+    az, el = lut.lookup_cdeg(vectors, rule)
+    np.testing.assert_array_equal(c_results[:, 0], az)
+    np.testing.assert_array_equal(c_results[:, 1], el)
+
+
+def test_memory_fits_the_aduc842():
+    total = sum(lut.memory_bytes().values())
+    assert total == 2048 + 40
+    assert total < 62 * 1024
+
+
+def test_decode_the_issue_example(capsys):
+    vector = q.pack(np.array([6, 12, 31, 31, 19, 31]))
+    assert main(["decode", f"{int(vector):x}"]) == 0
+    out = capsys.readouterr().out
+    assert "azimuth 32.5°" in out and "elevation 0.0°" in out
+
+
+def test_decode_json(capsys):
+    assert main(["decode", "--json", "0x0CCFFE7F", "3FFFFFFF"]) == 0
+    import json
+
+    data = json.loads(capsys.readouterr().out)
+    assert data[0]["azimuth_deg"] == 32.5 and data[0]["elevation_deg"] == 0.0
+    assert data[1]["azimuth_deg"] is None and data[1]["codes"] == [31] * 6
+
+
+@pytest.mark.parametrize("bad, message", [("zz", "not a hexadecimal"), ("0x40000000", "more than 30 bits"),
+                                          ("0x0CCFFE74", "code 20"), ("", "not a hexadecimal")])
+def test_decode_rejects_malformed_input(bad, message, capsys):
+    assert main(["decode", bad]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+
+
+def test_decode_cli_exit_code_and_no_traceback():
+    run = subprocess.run([sys.executable, "-m", "pilsencube.cli", "decode", "nothex"], capture_output=True, text=True)
+    assert run.returncode == 2 and "Traceback" not in run.stderr and "not a hexadecimal" in run.stderr
+
+
+def test_lut_cli_reports_unwritable_path(tmp_path, capsys):
+    assert main(["lut", "--c", str(tmp_path / "missing" / "x.h")]) == 2
+    assert "cannot write" in capsys.readouterr().err

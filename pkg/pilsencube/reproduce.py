@@ -122,7 +122,9 @@ def reproduce():
         ``D.3/...`` (scripts run literally), ``D.4/<angle>`` (the ``kvatps`` thresholds from script
         D.4), then chapter 4's noise numbers (``eq4.2/``, ``eq4.8/``, ``eq4.9/``, ``eq4.10/``,
         ``ch4.1/``) and Table C.2 (``C.2/<column>/<angle>``, 108 values) with the thesis's own
-        convention. A note explains every record more than 5 % off (Table C.2: more than 0.1 dB off).
+        convention; Table C.3 (``C.3/<code>``) and script D.5's printed result on its inputs
+        (``D.5/<variable>``). A note explains every record more than 5 % off (Table C.2: more than
+        0.1 dB off).
     """
     records = []
     physical = c1_physical_currents_A()
@@ -134,7 +136,26 @@ def reproduce():
     angles, curve = det.script_d4_curve_C()
     for k, thesis in enumerate(td.KVATPS_THRESHOLDS_C):
         records.append(_record(f"D.4/{5 * k}", thesis, curve[5 * k], "degC"))
-    return records + noise_records()
+    return records + noise_records() + attitude_records()
+
+
+def attitude_records():
+    """Table C.3 (generated from the rules) and script D.5's printed result on its own inputs."""
+    from .attitude import estimate
+    from .lut import elevation_table_deg
+    from .scene import Readings
+
+    records = [_record(f"C.3/{k}", thesis, value, "deg")
+               for k, (thesis, value) in enumerate(zip(td.C3_ELEVATION_DEG, elevation_table_deg()))]
+    e = estimate(Readings(epd_A=td.D5_EPD_A, bpw_A=td.D5_BPW_A, tps_C=td.D5_TPS_C))
+    p = e.per_detector
+    values = {"ELsunEPD": p["sun_epd"][1], "ELsunBPW": p["sun_bpw"][1], "ELalbedoEPD": p["earth_epd"][1],
+              "ELalbedoBPW": p["earth_bpw"][1], "AZsunEPD": p["sun_epd"][0], "AZsunBPW": p["sun_bpw"][0],
+              "AZalbedoEPD": p["earth_epd"][0], "AZalbedoBPW": p["earth_bpw"][0], "AZalbedoTPS": p["earth_tps"][0]}
+    for name, thesis in td.D5_OUTPUT_DEG.items():
+        records.append(_record(f"D.5/{name}", thesis, values[name], "deg",
+                               "script D.5's inputs with its typos fixed (epd3, epd4, bpw4)"))
+    return records
 
 
 def format_table(records):

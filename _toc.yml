@@ -4,6 +4,8 @@ chapters:
   - file: notebooks/01_sources
   - file: notebooks/02_detectors
   - file: notebooks/03_noise
+  - file: notebooks/04_principles
+  - file: notebooks/05_azimuth_elevation
   - file: notebooks/reproduction
   - file: book/errata
   - file: book/references

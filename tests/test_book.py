@@ -18,6 +18,7 @@ PAGES = sorted(
     p.relative_to(HTML).as_posix() for p in HTML.rglob("*.html") if p.relative_to(HTML).parts[0] not in ("_static", "_sources")
 ) if HTML.is_dir() else []
 CHAPTERS = ["book/intro.html", "notebooks/01_sources.html", "notebooks/02_detectors.html", "notebooks/03_noise.html",
+            "notebooks/04_principles.html", "notebooks/05_azimuth_elevation.html",
             "notebooks/reproduction.html", "book/errata.html", "book/references.html"]
 
 
@@ -102,7 +103,8 @@ def test_page_renders_cleanly(server, browser, page_path):
 
 def test_chapters_have_figures(server, browser):
     page = browser.new_page()
-    for chapter in ("notebooks/01_sources.html", "notebooks/02_detectors.html", "notebooks/03_noise.html"):
+    for chapter in ("notebooks/01_sources.html", "notebooks/02_detectors.html", "notebooks/03_noise.html",
+                    "notebooks/04_principles.html", "notebooks/05_azimuth_elevation.html"):
         page.goto(f"{server}/{chapter}", wait_until="load")
         assert page.locator("img").count() >= 4, f"{chapter}: expected its figures"
     page.goto(f"{server}/notebooks/reproduction.html", wait_until="load")

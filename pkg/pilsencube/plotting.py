@@ -174,3 +174,134 @@ def adc_voltage_vs_angle(angle_deg, curves, reference_V, ax=None, title=""):
     ax.legend(fontsize="small")
     ax.grid(alpha=0.3)
     return ax
+
+
+_CUBE_VERTS = {  # face number -> its four corners, counter-clockwise seen from outside
+    1: [(1, -1, -1), (1, 1, -1), (1, 1, 1), (1, -1, 1)],
+    2: [(1, 1, -1), (-1, 1, -1), (-1, 1, 1), (1, 1, 1)],
+    3: [(-1, 1, -1), (-1, -1, -1), (-1, -1, 1), (-1, 1, 1)],
+    4: [(-1, -1, -1), (1, -1, -1), (1, -1, 1), (-1, -1, 1)],
+    5: [(1, -1, 1), (1, 1, 1), (-1, 1, 1), (-1, -1, 1)],
+    6: [(1, -1, -1), (-1, -1, -1), (-1, 1, -1), (1, 1, -1)],
+}
+
+
+def face_colors(sun_level, albedo_level, ir_level):
+    """RGB per face: the Sun's share in yellow, albedo in blue, Earth infrared in red, each 0...1."""
+    sun = np.clip(np.asarray(sun_level, float), 0, 1)[..., None] * np.array([1.0, 0.85, 0.1])
+    alb = np.clip(np.asarray(albedo_level, float), 0, 1)[..., None] * np.array([0.2, 0.45, 1.0])
+    ir = np.clip(np.asarray(ir_level, float), 0, 1)[..., None] * np.array([0.85, 0.15, 0.1])
+    base = np.array([0.93, 0.93, 0.93])
+    mix = base * (1 - np.clip(sun + alb + ir, 0, 1).max(axis=-1, keepdims=True)) + sun + alb + ir
+    return np.clip(mix, 0, 1)
+
+
+def draw_cube(ax, colors=None, sun=None, nadir=None, earth_radius_deg=None, rotation=None, labels=True, title=""):
+    """A 3-D cube with numbered faces (thesis fig. 5.3 frame), optional Sun and nadir arrows.
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.Axes3D
+    colors : (6, 3) array, optional
+        Face colours (see :func:`face_colors`).
+    sun, nadir : (3,) arrays, optional
+        Body-frame directions, drawn as arrows (orange: Sun, blue: nadir).
+    earth_radius_deg : float, optional
+        Draw the Earth's disk edge around the nadir arrow.
+    rotation : (3, 3) array, optional
+        Body-to-display rotation (identity: body axes as drawn).
+    """
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    r = np.eye(3) if rotation is None else np.asarray(rotation)
+    colors = np.full((6, 3), 0.9) if colors is None else np.asarray(colors)
+    polys = [np.array(_CUBE_VERTS[f], float) @ r.T * 0.5 for f in range(1, 7)]
+    ax.add_collection3d(Poly3DCollection(polys, facecolors=colors, edgecolors="k", linewidths=0.8, alpha=0.95))
+    if labels:
+        from .geometry import FACE_NORMALS
+
+        for f, n in enumerate(FACE_NORMALS @ r.T, start=1):
+            ax.text(*(0.62 * n), str(f), ha="center", va="center", fontsize=11, weight="bold")
+    for vec, color, label in ((sun, "orange", "Sun"), (nadir, "tab:blue", "nadir")):
+        if vec is None:
+            continue
+        v = np.asarray(vec, float) @ r.T
+        v = v / np.linalg.norm(v)
+        ax.quiver(0, 0, 0, *(1.4 * v), color=color, lw=2, arrow_length_ratio=0.12)
+        ax.text(*(1.55 * v), label, color=color)
+    if nadir is not None and earth_radius_deg is not None:
+        n = np.asarray(nadir, float) @ r.T
+        n = n / np.linalg.norm(n)
+        a = np.cross(n, [1, 0, 0] if abs(n[0]) < 0.9 else [0, 1, 0])
+        a /= np.linalg.norm(a)
+        b = np.cross(n, a)
+        t = np.linspace(0, 2 * np.pi, 90)
+        rho = np.radians(earth_radius_deg)
+        ring = 1.3 * (np.cos(rho) * n[None] + np.sin(rho) * (np.cos(t)[:, None] * a + np.sin(t)[:, None] * b))
+        ax.plot(*ring.T, color="tab:blue", lw=1, alpha=0.6)
+    lim = 1.2
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(-lim, lim)
+    ax.set_zlim(-lim, lim)
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel("X")
+    ax.set_ylabel("Y")
+    ax.set_zlabel("Z")
+    ax.set_title(title)
+    return ax
+
+
+def quantization_staircase(quantizer, curve_angle_deg, curve_values, ax=None, log=False, title=""):
+    """A detector's reading against angle with its 5 deg thresholds and the codes they give."""
+    ax = _axes(ax)
+    plot = ax.semilogy if log else ax.plot
+    plot(curve_angle_deg, curve_values, color="k", lw=1.2, label="reading")
+    angles = np.arange(0, 91, 5)
+    for angle, t in zip(angles, quantizer.thresholds):
+        ax.axhline(t, color="0.8", lw=0.6) if (not log or t > 0) else None
+    codes = quantizer.code(curve_values)
+    twin = ax.twinx()
+    twin.step(curve_angle_deg, codes, where="post", color="tab:red", lw=1, label="code")
+    twin.set_ylabel("code k", color="tab:red")
+    twin.set_ylim(-0.5, 19.5)
+    ax.set_xlabel("angle (°)")
+    ax.set_ylabel(f"reading ({quantizer.unit})")
+    ax.set_title(title or quantizer.name)
+    return ax
+
+
+def error_map(az_deg, el_deg, error_deg, ax=None, vmax=45.0, title=""):
+    """Angular error (colour) over the true direction's azimuth and elevation; undetermined as grey crosses."""
+    ax = _axes(ax)
+    ok = np.isfinite(error_deg)
+    sc = ax.scatter(az_deg[ok], el_deg[ok], c=error_deg[ok], s=6, cmap="viridis", vmin=0, vmax=vmax)
+    ax.scatter(az_deg[~ok], el_deg[~ok], marker="x", s=5, color="0.6", lw=0.5, label="undetermined")
+    ax.figure.colorbar(sc, ax=ax, label="angular error (°)")
+    ax.set_xlim(0, 360)
+    ax.set_ylim(-90, 90)
+    ax.set_xticks(range(0, 361, 90))
+    ax.set_yticks(range(-90, 91, 45))
+    ax.set_xlabel("true azimuth (°)")
+    ax.set_ylabel("true elevation (°)")
+    ax.set_title(title)
+    if (~ok).any():
+        ax.legend(loc="lower right", fontsize="small")
+    return ax
+
+
+def flowchart(steps, ax=None, title=""):
+    """A top-to-bottom flow chart: ``steps`` is a list of (text, kind) with kind "box" or "decision"."""
+    ax = _axes(ax)
+    n = len(steps)
+    for i, (text, kind) in enumerate(steps):
+        y = n - i
+        style = dict(boxstyle="round,pad=0.4", fc="#e8f0fe", ec="k") if kind == "box" else \
+            dict(boxstyle="sawtooth,pad=0.4", fc="#fff4d6", ec="k")
+        ax.text(0.5, y, text, ha="center", va="center", fontsize=8.5, bbox=style, wrap=True)
+        if i < n - 1:
+            ax.annotate("", xy=(0.5, y - 0.62), xytext=(0.5, y - 0.38), arrowprops=dict(arrowstyle="->"))
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0.3, n + 0.7)
+    ax.axis("off")
+    ax.set_title(title)
+    return ax

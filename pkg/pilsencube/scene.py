@@ -121,7 +121,7 @@ class Readings:
         return self.epd_A.shape[:-1]
 
 
-def simulate(scene, model="physical", noise=None, rng=None):
+def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True):
     """The 18 detector readings of every scene of a batch.
 
     Parameters
@@ -144,6 +144,9 @@ def simulate(scene, model="physical", noise=None, rng=None):
         (gain, noise, the photodiode's clamp, saturation, 12-bit quantisation, averaging).
     rng : numpy.random.Generator
         Required with ``noise``: the noise draws.
+    sun_direct : bool
+        ``False`` leaves the Sun's direct light out (every detector): what the Earth alone gives, e.g.
+        to predict and remove albedo.
 
     Returns
     -------
@@ -157,10 +160,10 @@ def simulate(scene, model="physical", noise=None, rng=None):
     if noise is not None and not hasattr(noise, "read"):
         raise ValueError(f"noise must be None or an Electronics, got {type(noise).__name__}")
     if model == "thesis":
-        ideal = _simulate_thesis(scene)
+        ideal = _simulate_thesis(scene, sun_direct)
     else:
         flat = scene.reshape(-1)
-        parts = [_simulate_physical(_slice(flat, start)) for start in range(0, max(flat.shape[0], 1), BLOCK)]
+        parts = [_simulate_physical(_slice(flat, start), sun_direct) for start in range(0, max(flat.shape[0], 1), BLOCK)]
         ideal = Readings(**{name: np.concatenate([getattr(p, name) for p in parts]).reshape(scene.shape + (6,))
                             for name in ("epd_A", "bpw_A", "tps_C")})
     return ideal if noise is None else noise.read(ideal, rng)
@@ -170,12 +173,12 @@ def _slice(flat, start):
     return Scene(**{f.name: getattr(flat, f.name)[start:start + BLOCK] for f in fields(flat)})
 
 
-def _simulate_thesis(scene):
+def _simulate_thesis(scene, sun_direct=True):
     cos_sun = scene.sun @ FACE_NORMALS.T
     cos_nadir = scene.nadir @ FACE_NORMALS.T
     sun_deg = np.degrees(np.arccos(np.clip(cos_sun, -1, 1)))
     nadir_deg = np.degrees(np.arccos(np.clip(cos_nadir, -1, 1)))
-    lit = ~scene.eclipsed[..., None]
+    lit = ~scene.eclipsed[..., None] & sun_direct
     daylight_below = (np.sum(scene.sun * -scene.nadir, axis=-1) > 0)[..., None]
     alt = scene.altitude_km[..., None]
     continuation = plate_sphere_view_factor(nadir_deg, alt) / plate_sphere_view_factor(90.0, alt)
@@ -200,9 +203,9 @@ def _response_table():
     return response_table([det.EPD365.angular_response, det.BPW21.angular_response, det.TPS230.angular_response])
 
 
-def _simulate_physical(scene):
+def _simulate_physical(scene, sun_direct=True):
     sun_band = _solar_band_responses()
-    lit = ~scene.eclipsed[..., None]
+    lit = ~scene.eclipsed[..., None] & sun_direct
     cos_sun = scene.sun @ FACE_NORMALS.T
     cap = cap_quadrature(scene.sun, scene.nadir, scene.altitude_km, n_radial=8, n_azimuth=16)
     detectors = (det.EPD365, det.BPW21, det.TPS230)

@@ -1,15 +1,20 @@
-"""A vector estimator: the thesis's face split, each reading inverted continuously into an angle.
+"""A vector estimator: each reading inverted continuously into an angle, the direction rebuilt.
 
 For a direction d and the axis-aligned faces, cos(theta_1) - cos(theta_3) = 2 d_x and so on; with only
 one face of each pair lit the other contributes 0 (d_x = cos(theta_1) when face 3 is dark). Each face's
-cos(theta) comes from inverting the model's reading-vs-angle curve (no 5 deg bins). The Earth comes from
-the six TPS readings, inverted on the apparent-temperature-vs-nadir-angle curve over 0-180 deg.
+cos(theta) comes from inverting the model's reading-vs-angle curve (no 5 deg bins).
+
+The Earth comes first, from the six TPS readings inverted on the apparent-temperature-vs-nadir-angle
+curve over 0-180 deg. The Sun then uses every face: the albedo the forward model predicts for the
+estimated Earth (and the current Sun estimate, for the physical model's phase) is subtracted from each
+photodiode reading, and the remainder is the Sun's; three passes. The thesis instead discards every face
+that sees the Earth, which leaves the Sun undetermined or wrong whenever the two share a face.
 """
 import numpy as np
 
 from ..geometry import vector_to_azel
 from ..quantize import model_curves
-from .common import Estimate, combine, face_split, strongest
+from .common import Estimate, combine, face_split
 
 
 def _invert(values, angle_deg, curve):
@@ -35,14 +40,36 @@ def _from_faces(values, mask, curve):
     return _direction(cosines)
 
 
+def _sun_without_albedo(readings, nadir, model, curves, passes=3):
+    """Sun (az, el) per photodiode after subtracting the albedo predicted for the estimated Earth."""
+    from ..geometry import azel_to_vector
+    from ..scene import Scene, simulate
+
+    out = {}
+    for key, field_name in (("epd", "epd_A"), ("bpw", "bpw_A")):
+        values = getattr(readings, field_name)
+        floor = curves[f"{key}_sun"][1][0] * 1e-3  # below 0.1 % of normal incidence: not the Sun
+        az, el = _from_faces(values, values > floor, curves[f"{key}_sun"])
+        known = np.isfinite(nadir).all(axis=-1)
+        for _ in range(passes):
+            guess = azel_to_vector(np.nan_to_num(az), np.nan_to_num(el))
+            guess = np.where(np.isfinite(az)[..., None], guess, -np.nan_to_num(nadir, nan=1.0))
+            scene = Scene(sun=guess, nadir=np.where(known[..., None], nadir, [0.0, 0.0, -1.0]))
+            albedo = np.where(known[..., None], getattr(simulate(scene, model=model, sun_direct=False), field_name), 0.0)
+            residual = values - albedo
+            az, el = _from_faces(residual, residual > floor, curves[f"{key}_sun"])
+        out[f"sun_{key}"] = (az, el)
+    return out
+
+
 def vector_estimate(readings, model="thesis"):
     """See :func:`pilsencube.estimate` (method="vector")."""
+    from ..geometry import azel_to_vector
+
     curves = model_curves(model)
     epd, bpw, tps = readings.epd_A, readings.bpw_A, readings.tps_C
-    earth_used, _, sun_candidate = face_split(tps)
+    earth_used, _, _ = face_split(tps)
     per = {
-        "sun_epd": _from_faces(epd, strongest(epd, sun_candidate), curves["epd_sun"]),
-        "sun_bpw": _from_faces(bpw, strongest(bpw, sun_candidate), curves["bpw_sun"]),
         "earth_epd": _from_faces(epd, earth_used, curves["epd_albedo"]),
         "earth_bpw": _from_faces(bpw, earth_used, curves["bpw_albedo"]),
     }
@@ -52,6 +79,9 @@ def vector_estimate(readings, model="thesis"):
     theta = _invert(tps, angle_deg, tcurve)
     cos_tps = np.where(seen, np.cos(np.radians(theta)), np.cos(np.radians(angle_deg[np.argmax(tcurve <= floor + 0.01 * (tcurve.max() - floor))])))
     per["earth_tps"] = _direction(cos_tps)
+    az_e, el_e = per["earth_tps"]
+    nadir = np.where(np.isfinite(az_e)[..., None], azel_to_vector(np.nan_to_num(az_e), np.nan_to_num(el_e)), np.nan)
+    per.update(_sun_without_albedo(readings, nadir, model, curves))
     sun = combine([per["sun_epd"], per["sun_bpw"]])
     earth = per["earth_tps"]
     return Estimate(sun_az=sun[0], sun_el=sun[1], earth_az=earth[0], earth_el=earth[1], per_detector=per, method="vector")

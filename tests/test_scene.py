@@ -5,6 +5,7 @@ import pilsencube as pc
 from pilsencube import thesis_data as td
 from pilsencube.earth import angular_radius_deg
 from pilsencube.geometry import cube_rotations, face_permutation
+from pilsencube.spectra import am0_spectrum
 from conftest import random_unit_vectors
 
 MODELS = ("physical", "thesis")
@@ -172,3 +173,28 @@ def test_bad_model_and_scene_type_raise():
 def test_bad_readings_raise(kwargs, name):
     with pytest.raises(ValueError, match=name):
         pc.Readings(**kwargs)
+
+
+def test_physical_quadrature_is_converged(rng):
+    # simulate() integrates the cap with 96 nodes; a 48 x 96 reference agrees within 0.5 % of the brightest face.
+    from pilsencube import detectors as det
+    from pilsencube.earth import cap_quadrature, face_kernels
+    from pilsencube.scene import _response_table
+
+    sun, nadir = random_unit_vectors(rng, 300), random_unit_vectors(rng, 300)
+    scene = pc.Scene(sun=sun, nadir=nadir)
+    albedo = pc.simulate(scene, sun_direct=False).bpw_A
+    cap = cap_quadrature(scene.sun, scene.nadir, scene.altitude_km, n_radial=48, n_azimuth=96)
+    kernel = face_kernels(cap, _response_table(), [np.clip(cap.cos_solar_zenith, 0, None)])[1, 0]
+    reference = det.BPW21.area_m2 * det.BPW21.band_response(*am0_spectrum()) * 0.30 / np.pi * kernel
+    assert np.max(np.abs(albedo - reference)) < 0.005 * reference.max()
+
+
+def test_sun_direct_false_leaves_only_the_earth(rng):
+    scene = pc.Scene(sun=random_unit_vectors(rng, 50), nadir=random_unit_vectors(rng, 50))
+    for model in MODELS:
+        full = pc.simulate(scene, model=model)
+        earth_only = pc.simulate(scene, model=model, sun_direct=False)
+        assert np.all(earth_only.bpw_A <= full.bpw_A + 1e-18)
+        away = pc.simulate(pc.Scene(sun=[1.0, 0, 0], nadir=[1.0, 0, 0]), model=model, sun_direct=False)
+        assert np.all(away.bpw_A[[2]] == 0)  # face 3 faces away from the Earth

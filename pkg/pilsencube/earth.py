@@ -9,6 +9,7 @@ Two albedo models sit side by side (Karel 2013, eq. 3.2):
   detector's angular response. The terminator and the night side come out of the geometry.
 """
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -94,23 +95,36 @@ def in_eclipse(sun, nadir, altitude_km):
     return cos_sep > np.cos(angular_radius_rad(altitude_km))
 
 
+@lru_cache(maxsize=8)
+def _gauss_legendre(n):
+    return np.polynomial.legendre.leggauss(n)
+
+
 @dataclass(frozen=True)
 class CapQuadrature:
     """Quadrature nodes over the visible Earth cap of a batch of scenes.
 
     Attributes
     ----------
-    directions : ndarray, shape (..., M, 3)
-        Unit vectors from the cube to the nodes, in the scenes' frame.
+    local : ndarray, shape (..., M, 3)
+        Node directions in each scene's cap frame (x: towards the Sun's projection, y, z: nadir).
+    basis : ndarray, shape (..., 3, 3)
+        Rows: that frame's axes in the scenes' frame.
     weights_sr : ndarray, shape (..., M)
         Solid angle of each node, sr; they sum to the cap's solid angle 2 pi (1 - cos rho).
     cos_solar_zenith : ndarray, shape (..., M)
         Cosine of the Sun's zenith angle at the ground point of each node (negative: night).
     """
 
-    directions: np.ndarray
+    local: np.ndarray
+    basis: np.ndarray
     weights_sr: np.ndarray
     cos_solar_zenith: np.ndarray
+
+    @property
+    def directions(self):
+        """Unit vectors from the cube to the nodes in the scenes' frame, shape (..., M, 3)."""
+        return self.local @ self.basis
 
 
 def cap_quadrature(sun, nadir, altitude_km, n_radial=12, n_azimuth=24):
@@ -150,7 +164,7 @@ def cap_quadrature(sun, nadir, altitude_km, n_radial=12, n_azimuth=24):
     y_axis = np.cross(up, x_axis)
     sin_sun_zenith = np.sum(sun * x_axis, axis=-1, keepdims=True)
 
-    gl_x, gl_w = np.polynomial.legendre.leggauss(n_radial)
+    gl_x, gl_w = _gauss_legendre(n_radial)
     psi = (np.arange(n_azimuth) + 0.5) * (2 * np.pi / n_azimuth)
     cos_rho = np.cos(rho)
     mu = cos_rho + (1 - cos_rho) * (gl_x + 1) / 2  # (..., n_radial): cos of the angle from nadir
@@ -165,10 +179,9 @@ def cap_quadrature(sun, nadir, altitude_km, n_radial=12, n_azimuth=24):
     coef[..., 1] = sin_eta[..., None] * np.sin(psi)
     coef[..., 2] = mu[..., None]
     basis = np.stack([x_axis, y_axis, nadir], axis=-2)  # (..., 3, 3)
-    directions = coef.reshape(batch + (nodes, 3)) @ basis
     weights = np.broadcast_to(((1 - cos_rho) / 2 * gl_w)[..., None] * (2 * np.pi / n_azimuth), batch + (n_radial, n_azimuth))
     cos_sz = (np.sin(central)[..., None] * np.cos(psi)) * sin_sun_zenith[..., None] + np.cos(central)[..., None] * cos_sun_zenith[..., None]
-    return CapQuadrature(directions, weights.reshape(batch + (nodes,)), cos_sz.reshape(batch + (nodes,)))
+    return CapQuadrature(coef.reshape(batch + (nodes, 3)), basis, weights.reshape(batch + (nodes,)), cos_sz.reshape(batch + (nodes,)))
 
 
 def response_table(angular_responses, size=2048):
@@ -209,11 +222,13 @@ def face_kernels(cap, table, radiance_weights):
     size = table.shape[0] - 1
     batch, nodes = cap.weights_sr.shape[:-1], cap.weights_sr.shape[-1]
     weights = np.stack([cap.weights_sr * rw for rw in radiance_weights], axis=-2).astype(np.float32)
-    # Nearest table row of every node's incidence cosine on every face, done in place.
-    scaled = cap.directions.reshape(-1, 3) @ (FACE_NORMALS.T * size)
+    # Nearest table row of every node's incidence cosine on every face, done in place; the face
+    # normals are folded into the frame first, so the nodes are multiplied once.
+    # float32: the index needs 1 part in 2048, and half the memory traffic is most of the cost.
+    scaled = cap.local.astype(np.float32) @ (cap.basis @ (FACE_NORMALS.T * size)).astype(np.float32)  # (..., M, 6)
     np.maximum(scaled, 0.0, out=scaled)
     scaled += 0.5
-    index = scaled.astype(np.int32).reshape(batch + (nodes, 6))
+    index = scaled.astype(np.int32)
     response = np.take(table, index, axis=0)  # (..., M, 6, D)
     sums = weights @ response.reshape(batch + (nodes, -1))  # (..., W, 6 * D)
     sums = sums.reshape(batch + (weights.shape[-2], 6, table.shape[1])).astype(float)

@@ -135,7 +135,8 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True):
         view factor, reaching 0 at 90 deg + the Earth's angular radius. The TPS follows script D.4
         plus D.3's weighting for the Sun (:func:`pilsencube.detectors.thesis_tps_temperature_C`).
         ``"physical"``: the AM0 spectrum through each detector's spectral and angular response;
-        albedo integrated over the sunlit part of the visible cap (Lambertian); the TPS's filtered
+        albedo integrated over the sunlit part of the visible cap (Lambertian; 96 quadrature nodes,
+        within 0.5 % of the brightest face of a converged integral, see the tests); the TPS's filtered
         radiant power from the Earth (blackbody), space, the Sun and the albedo, minus its own
         emission at 25 deg C, through the calibrated output curve back to an apparent temperature.
     noise : Electronics, optional
@@ -161,9 +162,11 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True):
         raise ValueError(f"noise must be None or an Electronics, got {type(noise).__name__}")
     if model == "thesis":
         ideal = _simulate_thesis(scene, sun_direct)
+    elif int(np.prod(scene.shape)) <= BLOCK:
+        ideal = _simulate_physical(scene, sun_direct)
     else:
         flat = scene.reshape(-1)
-        parts = [_simulate_physical(_slice(flat, start), sun_direct) for start in range(0, max(flat.shape[0], 1), BLOCK)]
+        parts = [_simulate_physical(_slice(flat, start), sun_direct) for start in range(0, flat.shape[0], BLOCK)]
         ideal = Readings(**{name: np.concatenate([getattr(p, name) for p in parts]).reshape(scene.shape + (6,))
                             for name in ("epd_A", "bpw_A", "tps_C")})
     return ideal if noise is None else noise.read(ideal, rng)
@@ -207,7 +210,7 @@ def _simulate_physical(scene, sun_direct=True):
     sun_band = _solar_band_responses()
     lit = ~scene.eclipsed[..., None] & sun_direct
     cos_sun = scene.sun @ FACE_NORMALS.T
-    cap = cap_quadrature(scene.sun, scene.nadir, scene.altitude_km, n_radial=8, n_azimuth=16)
+    cap = cap_quadrature(scene.sun, scene.nadir, scene.altitude_km, n_radial=6, n_azimuth=16)
     detectors = (det.EPD365, det.BPW21, det.TPS230)
     # (detector, [albedo, Earth view], ..., 6): Lambertian albedo radiance a E cos(sz) / pi per node.
     kernels = face_kernels(cap, _response_table(),

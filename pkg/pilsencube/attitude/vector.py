@@ -41,25 +41,28 @@ def _from_faces(values, mask, curve):
 
 
 def _sun_without_albedo(readings, nadir, model, curves, passes=3):
-    """Sun (az, el) per photodiode after subtracting the albedo predicted for the estimated Earth."""
+    """Sun (az, el) per photodiode after subtracting the albedo predicted for the estimated Earth.
+
+    Each pass predicts the albedo of both photodiodes with one forward-model call, for the Earth
+    estimate and the Sun estimate of the pass before (the physical model's albedo depends on it).
+    """
     from ..geometry import azel_to_vector
     from ..scene import Scene, simulate
 
-    out = {}
-    for key, field_name in (("epd", "epd_A"), ("bpw", "bpw_A")):
-        values = getattr(readings, field_name)
-        floor = curves[f"{key}_sun"][1][0] * 1e-3  # below 0.1 % of normal incidence: not the Sun
-        az, el = _from_faces(values, values > floor, curves[f"{key}_sun"])
-        known = np.isfinite(nadir).all(axis=-1)
-        for _ in range(passes):
-            guess = azel_to_vector(np.nan_to_num(az), np.nan_to_num(el))
-            guess = np.where(np.isfinite(az)[..., None], guess, -np.nan_to_num(nadir, nan=1.0))
-            scene = Scene(sun=guess, nadir=np.where(known[..., None], nadir, [0.0, 0.0, -1.0]))
-            albedo = np.where(known[..., None], getattr(simulate(scene, model=model, sun_direct=False), field_name), 0.0)
-            residual = values - albedo
-            az, el = _from_faces(residual, residual > floor, curves[f"{key}_sun"])
-        out[f"sun_{key}"] = (az, el)
-    return out
+    keys = (("epd", "epd_A"), ("bpw", "bpw_A"))
+    values = {key: getattr(readings, name) for key, name in keys}
+    floors = {key: curves[f"{key}_sun"][1][0] * 1e-3 for key, _ in keys}  # below 0.1 % of normal incidence: not the Sun
+    per = {key: _from_faces(values[key], values[key] > floors[key], curves[f"{key}_sun"]) for key, _ in keys}
+    known = np.isfinite(nadir).all(axis=-1)
+    earth = np.where(known[..., None], nadir, [0.0, 0.0, -1.0])
+    for _ in range(passes):
+        az, el = combine(list(per.values()))
+        guess = np.where(np.isfinite(az)[..., None], azel_to_vector(np.nan_to_num(az), np.nan_to_num(el)), -earth)
+        albedo = simulate(Scene(sun=guess, nadir=earth), model=model, sun_direct=False)
+        for key, name in keys:
+            residual = values[key] - np.where(known[..., None], getattr(albedo, name), 0.0)
+            per[key] = _from_faces(residual, residual > floors[key], curves[f"{key}_sun"])
+    return {f"sun_{key}": per[key] for key, _ in keys}
 
 
 def vector_estimate(readings, model="thesis"):

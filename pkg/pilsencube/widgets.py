@@ -1,0 +1,200 @@
+"""The interactive cube explorer: rotate the cube, see the 18 readings, the codes and the estimates.
+
+The reference frame has the Earth straight below (nadir = -Z_ref) and the Sun at ``sun_az_deg``,
+``sun_el_deg``. The cube's attitude is intrinsic Z-Y-X (yaw, pitch, roll):
+``Rotation.from_euler("ZYX", [yaw, pitch, roll], degrees=True)`` maps body axes into the reference
+frame, so a body-frame vector is ``R.inv().apply(v_ref)``.
+"""
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from . import plotting
+from .attitude import estimate as estimate_attitude
+from .attitude.common import angular_error_deg
+from .earth import angular_radius_deg
+from .electronics import THESIS_ELECTRONICS
+from .geometry import azel_to_vector, vector_to_azel
+from .quantize import pack
+from .scene import Scene, simulate
+
+NADIR_REF = np.array([0.0, 0.0, -1.0])
+SLIDERS = {  # name: (min, max, step, default)
+    "sun_az_deg": (0.0, 360.0, 1.0, 30.0),
+    "sun_el_deg": (-90.0, 90.0, 1.0, 20.0),
+    "yaw_deg": (-180.0, 180.0, 1.0, 20.0),
+    "pitch_deg": (-90.0, 90.0, 1.0, -30.0),
+    "roll_deg": (-180.0, 180.0, 1.0, 10.0),
+    "altitude_km": (200.0, 2000.0, 10.0, 600.0),
+}
+
+
+def body_scene(sun_az_deg, sun_el_deg, yaw_deg, pitch_deg, roll_deg, altitude_km):
+    """The scene in the body frame for the explorer's controls (see the module docstring)."""
+    rot = Rotation.from_euler("ZYX", [yaw_deg, pitch_deg, roll_deg], degrees=True)
+    sun_ref = azel_to_vector(sun_az_deg, sun_el_deg)
+    return Scene(sun=rot.inv().apply(sun_ref), nadir=rot.inv().apply(NADIR_REF), altitude_km=altitude_km), rot
+
+
+class CubeExplorer:
+    """ipywidgets + matplotlib explorer of one scene.
+
+    Attributes
+    ----------
+    controls : dict
+        Name -> widget: ``sun_az_deg``, ``sun_el_deg``, ``yaw_deg``, ``pitch_deg``, ``roll_deg``,
+        ``altitude_km`` (sliders: values outside their range are clamped by the widget), ``model``
+        ("thesis" / "physical"), ``electronics`` (realistic ADC readout on/off), ``method``
+        ("thesis" / "vector").
+    scene, readings, estimate
+        The current scene (body frame), its readings and the estimate; updated before a control's
+        callback returns.
+    figure : matplotlib.figure.Figure
+    widget : ipywidgets.Widget
+        The container to display.
+
+    Parameters
+    ----------
+    seed : int
+        Seed of the noise generator (realistic electronics).
+    **values
+        Initial control values.
+    """
+
+    def __init__(self, seed=0, **values):
+        import ipywidgets as w
+        import matplotlib.pyplot as plt
+
+        self.rng = np.random.default_rng(seed)
+        self.controls = {name: w.FloatSlider(value=d, min=lo, max=hi, step=st, description=name, continuous_update=False,
+                                             style={"description_width": "90px"})
+                         for name, (lo, hi, st, d) in SLIDERS.items()}
+        self.controls["model"] = w.Dropdown(options=["thesis", "physical"], value="physical", description="model")
+        self.controls["electronics"] = w.Checkbox(value=False, description="realistic electronics")
+        self.controls["method"] = w.Dropdown(options=["thesis", "vector"], value="vector", description="estimator")
+        unknown = set(values) - set(self.controls)
+        if unknown:
+            raise ValueError(f"unknown controls {sorted(unknown)}; expected some of {sorted(self.controls)}")
+        for name, value in values.items():
+            self.controls[name].value = value
+        self._interactive = "widget" in plt.get_backend().lower() or "ipympl" in plt.get_backend().lower()
+        with plt.ioff():
+            self.figure = plt.figure(figsize=(12, 6.6), dpi=80)
+        self._build_figure()
+        self.output = w.Output()
+        self.text = w.HTML()
+        box = w.VBox(list(self.controls.values()), layout=w.Layout(width="330px"))
+        view = self.figure.canvas if self._interactive else self.output
+        self.widget = w.HBox([box, w.VBox([view, self.text])])
+        for control in self.controls.values():
+            control.observe(self._on_change, names="value")
+        self.update()
+
+    # ------------------------------------------------------------------ computation
+    def values(self):
+        return {name: c.value for name, c in self.controls.items()}
+
+    def compute(self):
+        """Recompute ``scene``, ``readings`` and ``estimate`` from the controls (no drawing)."""
+        v = self.values()
+        self.scene, self.rotation = body_scene(v["sun_az_deg"], v["sun_el_deg"], v["yaw_deg"], v["pitch_deg"], v["roll_deg"],
+                                               v["altitude_km"])
+        electronics = THESIS_ELECTRONICS if v["electronics"] else None
+        self.readings = simulate(self.scene, model=v["model"], noise=electronics, rng=self.rng if electronics else None)
+        self.estimate = estimate_attitude(self.readings, method=v["method"], model=v["model"])
+
+    def update(self):
+        self.compute()
+        self.draw()
+
+    def _on_change(self, change):
+        self.update()
+
+    # ------------------------------------------------------------------ drawing
+    def _build_figure(self):
+        fig = self.figure
+        grid = fig.add_gridspec(3, 3, width_ratios=[1.35, 1, 1], hspace=0.55, wspace=0.35)
+        self.ax_cube = fig.add_subplot(grid[:, 0], projection="3d")
+        self.ax_bars = [fig.add_subplot(grid[i, 1]) for i in range(3)]
+        self.ax_codes = fig.add_subplot(grid[:, 2])
+        self.ax_codes.axis("off")
+        self.bars = []
+        for ax, (label, color) in zip(self.ax_bars, (("EPD (µA)", "tab:purple"), ("BPW (mA)", "tab:green"), ("TPS (°C)", "tab:red"))):
+            self.bars.append(ax.bar(np.arange(1, 7), np.zeros(6), color=color))
+            ax.set_ylabel(label)
+            ax.set_xticks(range(1, 7))
+        self.ax_bars[-1].set_xlabel("face")
+        self.code_text = self.ax_codes.text(0, 1, "", family="monospace", fontsize=8.5, va="top", transform=self.ax_codes.transAxes)
+
+    def draw(self):
+        r, e, s = self.readings, self.estimate, self.scene
+        scale = {"sun": max(r.bpw_A.max(), 1e-12)}
+        sun_faces = np.clip(s.sun @ _NORMALS.T, 0, None) * (~s.eclipsed)
+        sun_share = np.where(sun_faces > 0, r.bpw_A / scale["sun"], 0.0)
+        albedo_share = np.where(sun_faces > 0, 0.0, r.bpw_A / scale["sun"])
+        ir_share = np.clip((r.tps_C + 273.15) / 300.0, 0, 1) ** 4
+        ax = self.ax_cube
+        ax.cla()
+        plotting.draw_cube(ax, plotting.face_colors(sun_share, albedo_share, 0.6 * ir_share), sun=s.sun, nadir=s.nadir,
+                           earth_radius_deg=float(angular_radius_deg(float(s.altitude_km))), title="cube (body frame)")
+        ax.view_init(elev=20, azim=-40)
+        for bars, values in zip(self.bars, (r.epd_A * 1e6, r.bpw_A * 1e3, r.tps_C)):
+            for bar, v in zip(bars, values):
+                bar.set_height(v)
+            bar_ax = bars[0].axes
+            lo, hi = min(0.0, float(values.min())), max(0.0, float(values.max()))
+            bar_ax.set_ylim(lo - 0.05 * (hi - lo + 1e-9), hi + 0.05 * (hi - lo + 1e-9))
+        self.code_text.set_text(self._code_table())
+        self.text.value = self._summary_html()
+        self._show()
+
+    def _code_table(self):
+        lines = ["code matrices (faces 1-6; 31 = not used)"]
+        if self.estimate.codes:
+            for name, codes in self.estimate.codes.items():
+                lines.append(f"{name:10s} " + " ".join(f"{int(c):2d}" for c in codes) + f"  0x{int(pack(codes)):08X}")
+        else:
+            lines.append("(vector estimator: no codes)")
+        return "\n".join(lines)
+
+    def _summary_html(self):
+        e, s = self.estimate, self.scene
+        rows = []
+        for body, true_vec, az, el, est_vec in (("Sun", s.sun, e.sun_az, e.sun_el, e.sun_vector),
+                                                ("Earth", s.nadir, e.earth_az, e.earth_el, e.earth_vector)):
+            taz, tel = vector_to_azel(true_vec)
+            err = angular_error_deg(est_vec, true_vec)
+            fmt = (lambda x: "—" if not np.isfinite(x) else f"{float(x):.1f}°")
+            rows.append(f"<tr><td>{body}</td><td>{fmt(taz)}, {fmt(tel)}</td><td>{fmt(az)}, {fmt(el)}</td><td>{fmt(err)}</td></tr>")
+        eclipse = " (Sun in eclipse)" if bool(s.eclipsed) else ""
+        return ("<table><tr><th></th><th>true az, el</th><th>estimated az, el</th><th>error</th></tr>"
+                + "".join(rows) + f"</table>{eclipse}")
+
+    def _show(self):
+        if self._interactive:
+            self.figure.canvas.draw_idle()
+            return
+        from IPython.display import clear_output, display
+
+        with self.output:
+            clear_output(wait=True)
+            display(self.figure)
+
+
+_NORMALS = np.array([[1, 0, 0], [0, 1, 0], [-1, 0, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], dtype=float)
+
+
+def tumble_animation(frames=24, dpi=60, **values):
+    """A scripted tumble (yaw and pitch sweep) of the explorer's panels as a matplotlib FuncAnimation."""
+    from matplotlib.animation import FuncAnimation
+
+    explorer = CubeExplorer(**values)
+    explorer.figure.set_dpi(dpi)
+    yaw = np.linspace(-180, 180, frames, endpoint=False)
+    pitch = 40 * np.sin(np.linspace(0, 2 * np.pi, frames, endpoint=False))
+
+    def step(i):
+        explorer.controls["yaw_deg"].value = float(np.round(yaw[i]))
+        explorer.controls["pitch_deg"].value = float(np.round(pitch[i]))
+        return []
+
+    return FuncAnimation(explorer.figure, step, frames=frames, interval=250), explorer

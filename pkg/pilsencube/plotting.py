@@ -221,7 +221,7 @@ def draw_cube(ax, colors=None, sun=None, nadir=None, earth_radius_deg=None, rota
         from .geometry import FACE_NORMALS
 
         for f, n in enumerate(FACE_NORMALS @ r.T, start=1):
-            ax.text(*(0.62 * n), str(f), ha="center", va="center", fontsize=11, weight="bold")
+            ax.text(*(0.8 * n), str(f), ha="center", va="center", fontsize=11, weight="bold")
     for vec, color, label in ((sun, "orange", "Sun"), (nadir, "tab:blue", "nadir")):
         if vec is None:
             continue

@@ -65,10 +65,11 @@ class Scene:
             raise ValueError(
                 f"sun {sun.shape}, nadir {nadir.shape} and the scalar fields do not broadcast to one batch shape"
             ) from None
-        object.__setattr__(self, "sun", np.broadcast_to(sun, shape + (3,)))
-        object.__setattr__(self, "nadir", np.broadcast_to(nadir, shape + (3,)))
+        # Own, writable copies: broadcast views are read-only, which some consumers (scipy's Rotation) refuse.
+        object.__setattr__(self, "sun", np.array(np.broadcast_to(sun, shape + (3,))))
+        object.__setattr__(self, "nadir", np.array(np.broadcast_to(nadir, shape + (3,))))
         for name, value in scalars.items():
-            object.__setattr__(self, name, np.broadcast_to(value, shape))
+            object.__setattr__(self, name, np.array(np.broadcast_to(value, shape)))
 
     @property
     def shape(self):

@@ -14,7 +14,8 @@ from .attitude.common import angular_error_deg
 from .earth import angular_radius_deg
 from .electronics import THESIS_ELECTRONICS
 from .geometry import azel_to_vector, vector_to_azel
-from .quantize import pack
+from .attitude.thesis import thesis_codes
+from .quantize import pack, quantizers_for
 from .scene import Scene, simulate
 
 NADIR_REF = np.array([0.0, 0.0, -1.0])
@@ -147,13 +148,17 @@ class CubeExplorer:
         self.text.value = self._summary_html()
         self._show()
 
-    def _code_table(self):
-        lines = ["code matrices (faces 1-6; 31 = not used)"]
+    def codes(self):
+        """The thesis's five code matrices for the current readings (whatever the estimator)."""
         if self.estimate.codes:
-            for name, codes in self.estimate.codes.items():
-                lines.append(f"{name:10s} " + " ".join(f"{int(c):2d}" for c in codes) + f"  0x{int(pack(codes)):08X}")
-        else:
-            lines.append("(vector estimator: no codes)")
+            return self.estimate.codes
+        return thesis_codes(self.readings, quantizers_for(self.controls["model"].value))[0]
+
+    def _code_table(self):
+        lines = ["thesis codes, faces 1-6", "(31 = not used)    unique vector", ""]
+        for name, codes in self.codes().items():
+            lines.append(f"{name:10s} " + " ".join(f"{int(c):2d}" for c in codes))
+            lines.append(f"{'':10s} 0x{int(pack(codes)):08X}")
         return "\n".join(lines)
 
     def _summary_html(self):

@@ -18,6 +18,16 @@ parse:
 bibtex_bibfiles:
   - book/references.bib
 
+# Where the book's source lives: the launch buttons open its notebooks with live kernels.
+repository:
+  url: https://github.com/pilsencube/optical-attitude-book
+  branch: main
+
+launch_buttons:
+  notebook_interface: classic
+  binderhub_url: https://mybinder.org
+  colab_url: https://colab.research.google.com
+
 html:
   favicon: book/favicon.png
   use_repository_button: false

@@ -18,7 +18,7 @@ PAGES = sorted(
     p.relative_to(HTML).as_posix() for p in HTML.rglob("*.html") if p.relative_to(HTML).parts[0] not in ("_static", "_sources")
 ) if HTML.is_dir() else []
 CHAPTERS = ["book/intro.html", "notebooks/01_sources.html", "notebooks/02_detectors.html", "notebooks/03_noise.html",
-            "notebooks/04_principles.html", "notebooks/05_azimuth_elevation.html",
+            "notebooks/04_principles.html", "notebooks/05_azimuth_elevation.html", "notebooks/07_explorer.html",
             "notebooks/reproduction.html", "book/errata.html", "book/references.html"]
 
 
@@ -109,4 +109,24 @@ def test_chapters_have_figures(server, browser):
         assert page.locator("img").count() >= 4, f"{chapter}: expected its figures"
     page.goto(f"{server}/notebooks/reproduction.html", wait_until="load")
     assert "C.1/EPD sun/0" in page.inner_text("body")
+    page.close()
+
+
+def test_explorer_animation_plays_and_steps(server, browser):
+    page = browser.new_page()
+    page.goto(f"{server}/notebooks/07_explorer.html", wait_until="load")
+    frame = page.locator("img[id^='_anim_img']")
+    assert frame.count() == 1, "the explorer page has no animation"
+    first = frame.get_attribute("src")
+    page.locator("button[title='Next frame']").first.click()
+    page.wait_for_timeout(100)
+    second = frame.get_attribute("src")
+    assert second != first, "Next frame did not change the displayed frame"
+    page.locator("button[title='Play']").first.click()
+    page.wait_for_timeout(900)
+    page.locator("button[title='Pause']").first.click()
+    assert frame.get_attribute("src") != second, "Play did not advance the animation"
+    assert "need a running Python kernel" in page.inner_text("body")
+    launch = page.locator("a[href*='mybinder.org'], a[href*='colab.research.google.com']")
+    assert launch.count() >= 1, "no Binder/Colab launch button"
     page.close()

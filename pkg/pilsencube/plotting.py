@@ -230,15 +230,7 @@ def draw_cube(ax, colors=None, sun=None, nadir=None, earth_radius_deg=None, rota
         ax.quiver(0, 0, 0, *(1.4 * v), color=color, lw=2, arrow_length_ratio=0.12)
         ax.text(*(1.55 * v), label, color=color)
     if nadir is not None and earth_radius_deg is not None:
-        n = np.asarray(nadir, float) @ r.T
-        n = n / np.linalg.norm(n)
-        a = np.cross(n, [1, 0, 0] if abs(n[0]) < 0.9 else [0, 1, 0])
-        a /= np.linalg.norm(a)
-        b = np.cross(n, a)
-        t = np.linspace(0, 2 * np.pi, 90)
-        rho = np.radians(earth_radius_deg)
-        ring = 1.3 * (np.cos(rho) * n[None] + np.sin(rho) * (np.cos(t)[:, None] * a + np.sin(t)[:, None] * b))
-        ax.plot(*ring.T, color="tab:blue", lw=1, alpha=0.6)
+        ax.plot(*earth_edge(np.asarray(nadir, float) @ r.T, earth_radius_deg).T, color="tab:blue", lw=1, alpha=0.6)
     lim = 1.2
     ax.set_xlim(-lim, lim)
     ax.set_ylim(-lim, lim)
@@ -249,6 +241,17 @@ def draw_cube(ax, colors=None, sun=None, nadir=None, earth_radius_deg=None, rota
     ax.set_zlabel("Z")
     ax.set_title(title)
     return ax
+
+
+def earth_edge(nadir, earth_radius_deg, radius=1.3, points=90):
+    """Points (points, 3) on the Earth's apparent edge: a circle ``earth_radius_deg`` around nadir."""
+    n = np.asarray(nadir, float) / np.linalg.norm(nadir)
+    a = np.cross(n, [1, 0, 0] if abs(n[0]) < 0.9 else [0, 1, 0])
+    a /= np.linalg.norm(a)
+    b = np.cross(n, a)
+    t = np.linspace(0, 2 * np.pi, points)
+    rho = np.radians(earth_radius_deg)
+    return radius * (np.cos(rho) * n[None] + np.sin(rho) * (np.cos(t)[:, None] * a + np.sin(t)[:, None] * b))
 
 
 def quantization_staircase(quantizer, curve_angle_deg, curve_values, ax=None, log=False, title=""):

@@ -115,6 +115,13 @@ class CubeExplorer:
         fig = self.figure
         grid = fig.add_gridspec(3, 3, width_ratios=[1.35, 1, 1], hspace=0.55, wspace=0.35)
         self.ax_cube = fig.add_subplot(grid[:, 0], projection="3d")
+        plotting.draw_cube(self.ax_cube, title="cube (body frame)")
+        self.ax_cube.view_init(elev=20, azim=-40)
+        self.cube_faces = self.ax_cube.collections[0]
+        self.sun_line, = self.ax_cube.plot([0, 0], [0, 0], [0, 0], color="orange", lw=2.5, label="Sun")
+        self.nadir_line, = self.ax_cube.plot([0, 0], [0, 0], [0, 0], color="tab:blue", lw=2.5, label="nadir")
+        self.earth_ring, = self.ax_cube.plot([0], [0], [0], color="tab:blue", lw=1, alpha=0.6, label="Earth's edge")
+        self.ax_cube.legend(loc="lower left", fontsize="small")
         self.ax_bars = [fig.add_subplot(grid[i, 1]) for i in range(3)]
         self.ax_codes = fig.add_subplot(grid[:, 2])
         self.ax_codes.axis("off")
@@ -133,11 +140,13 @@ class CubeExplorer:
         sun_share = np.where(sun_faces > 0, r.bpw_A / scale["sun"], 0.0)
         albedo_share = np.where(sun_faces > 0, 0.0, r.bpw_A / scale["sun"])
         ir_share = np.clip((r.tps_C + 273.15) / 300.0, 0, 1) ** 4
-        ax = self.ax_cube
-        ax.cla()
-        plotting.draw_cube(ax, plotting.face_colors(sun_share, albedo_share, 0.6 * ir_share), sun=s.sun, nadir=s.nadir,
-                           earth_radius_deg=float(angular_radius_deg(float(s.altitude_km))), title="cube (body frame)")
-        ax.view_init(elev=20, azim=-40)
+        self.cube_faces.set_facecolor(plotting.face_colors(sun_share, albedo_share, 0.6 * ir_share))
+        for line, vec in ((self.sun_line, s.sun), (self.nadir_line, s.nadir)):
+            end = 1.4 * np.asarray(vec) / np.linalg.norm(vec)
+            line.set_data_3d([0, end[0]], [0, end[1]], [0, end[2]])
+        self.sun_line.set_alpha(0.25 if bool(s.eclipsed) else 1.0)
+        ring = plotting.earth_edge(s.nadir, float(angular_radius_deg(float(s.altitude_km))))
+        self.earth_ring.set_data_3d(*ring.T)
         for bars, values in zip(self.bars, (r.epd_A * 1e6, r.bpw_A * 1e3, r.tps_C)):
             for bar, v in zip(bars, values):
                 bar.set_height(v)
@@ -178,8 +187,11 @@ class CubeExplorer:
         if self._interactive:
             self.figure.canvas.draw_idle()
             return
+        from IPython import get_ipython
         from IPython.display import clear_output, display
 
+        if get_ipython() is None:  # a plain script: nothing to display into
+            return
         with self.output:
             clear_output(wait=True)
             display(self.figure)

@@ -127,3 +127,20 @@ def test_bad_arguments():
         pc.estimate(r, model="other")
     with pytest.raises(ValueError, match="readings"):
         pc.estimate({"epd_A": 1})
+
+
+@pytest.mark.parametrize("model", ["thesis", "physical"])
+def test_least_squares_recovers_model_consistent_scenes(model, rng):
+    n = 60
+    sun, nadir = random_unit_vectors(rng, n), random_unit_vectors(rng, n)
+    scene = pc.Scene(sun=sun, nadir=nadir)
+    e = pc.estimate(pc.simulate(scene, model=model), method="least_squares", model=model)
+    lit = ~scene.eclipsed
+    sun_err = angular_error_deg(e.sun_vector, sun)
+    earth_err = angular_error_deg(e.earth_vector, nadir)
+    assert np.all(np.isnan(sun_err[~lit]))  # eclipse: undetermined
+    assert np.nanmedian(sun_err[lit]) < 0.1 and np.median(earth_err) < 0.1
+    # The thesis model switches its albedo on and off with the daylight below the cube: a cost surface with
+    # steps, on which some fits stop short.
+    share = 0.95 if model == "physical" else 0.85
+    assert np.mean(sun_err[lit] < 1.0) > share and np.mean(earth_err < 1.0) > share

@@ -36,8 +36,8 @@ def test_scripts_within_001_degC(records):
 def test_every_record_off_by_more_than_5_percent_says_why(records):
     for r in records.values():
         assert set(r.as_dict()) == {"name", "thesis", "value", "unit", "rel_error", "note"}
-        if r.name.startswith("C.2/"):
-            continue  # its own rule, below
+        if r.name.startswith("C.2/") or r.name == "ch4.1/TPS 35 deg":
+            continue  # their own rules, below
         if not abs(r.rel_error) <= 0.05:
             assert len(r.note) > 20, r.name
         else:
@@ -60,7 +60,8 @@ def test_chapter4_numbers_within_half_a_percent(records):
              "ch4.1/EPD two impedances", "ch4.1/EPD NEP", "ch4.1/BPW NEP", "ch4.1/TPS 0 deg"]
     for name in names:
         assert abs(records[name].rel_error) < 0.005, name
-    assert abs(records["ch4.1/TPS 35 deg"].rel_error) < 0.01  # printed to two digits: 48 uV
+    tps35 = records["ch4.1/TPS 35 deg"]  # printed to two digits: 48 uV
+    assert round(tps35.value * 1e6) == 48 and "two digits" in tps35.note
 
 
 def test_rel_error_definition(records):

@@ -35,7 +35,7 @@ def test_scene_follows_the_zyx_rotation(explorer):
 
 def test_readings_and_estimate_match_the_api(explorer):
     for model in ("thesis", "physical"):
-        for method in ("thesis", "vector"):
+        for method in ("thesis", "vector", "least_squares"):
             explorer.controls["model"].value = model
             explorer.controls["method"].value = method
             explorer.controls["yaw_deg"].value = 57.0

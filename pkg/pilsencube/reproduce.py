@@ -69,7 +69,11 @@ def noise_records():
         "TPS 35 deg": noise.noise_budget("TPS", convention="thesis", source_resistance_ohm=td.TPS_SCRIPT_CASES["35"][0])["total"],
     }
     for name, thesis in td.CH41_NOISE_V.items():
-        records.append(_record(f"ch4.1/{name}", thesis, values[name], "V"))
+        if name == "TPS 35 deg":  # printed to two digits only
+            records.append(_record(f"ch4.1/{name}", thesis, values[name], "V",
+                                   "the thesis prints 48 uV (two digits); the script's value rounds to it", agrees=False))
+        else:
+            records.append(_record(f"ch4.1/{name}", thesis, values[name], "V"))
     recomputed = noise.table_c2_snr_db()
     for column, printed in td.C2_SNR_DB.items():
         for angle, thesis, value in zip(td.C2_ANGLE_DEG, printed, recomputed[column]):

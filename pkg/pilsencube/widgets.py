@@ -71,7 +71,7 @@ class CubeExplorer:
                          for name, (lo, hi, st, d) in SLIDERS.items()}
         self.controls["model"] = w.Dropdown(options=["thesis", "physical"], value="physical", description="model")
         self.controls["electronics"] = w.Checkbox(value=False, description="realistic electronics")
-        self.controls["method"] = w.Dropdown(options=["thesis", "vector"], value="vector", description="estimator")
+        self.controls["method"] = w.Dropdown(options=["thesis", "vector", "least_squares"], value="vector", description="estimator")
         unknown = set(values) - set(self.controls)
         if unknown:
             raise ValueError(f"unknown controls {sorted(unknown)}; expected some of {sorted(self.controls)}")

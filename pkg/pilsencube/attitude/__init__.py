@@ -5,9 +5,10 @@ of the Sun and of the Earth (nadir) in the body frame, degrees, NaN where undete
 """
 from .common import Estimate
 from .thesis import thesis_estimate
+from .least_squares import least_squares_estimate
 from .vector import vector_estimate
 
-METHODS = ("thesis", "vector")
+METHODS = ("thesis", "vector", "least_squares")
 
 
 def estimate(readings, method="thesis", model="published"):
@@ -16,11 +17,14 @@ def estimate(readings, method="thesis", model="published"):
     Parameters
     ----------
     readings : pilsencube.Readings
-    method : {"thesis", "vector"}
+    method : {"thesis", "vector", "least_squares"}
         ``"thesis"``: sec. 5.3 and script D.5 (TPS selects the Earth's faces, 5 deg codes, the azimuth and
         elevation rules, the Sun credibility report), vectorised, bugs fixed (see the errata).
         ``"vector"``: the same face split, but each reading inverted continuously on the model's curve into
-        an angle of incidence, the direction rebuilt as (cos1 - cos3, cos2 - cos4, cos5 - cos6).
+        an angle of incidence, the direction rebuilt as (cos1 - cos3, cos2 - cos4, cos5 - cos6); the Earth
+        from the six thermopiles, the Sun from all photodiodes after subtracting the predicted albedo.
+        ``"least_squares"``: the four angles that make the forward model reproduce all 18 readings best
+        (Levenberg-Marquardt from the vector estimate).
     model : {"published", "thesis", "physical"}
         The tables: the thesis's quantisers as printed (``"published"``, thesis method only), or generated
         from the thesis's or the physical forward model (use the one that made the readings).
@@ -37,7 +41,10 @@ def estimate(readings, method="thesis", model="published"):
         raise ValueError(f"readings must be a pilsencube.Readings, got {type(readings).__name__}")
     if method == "thesis":
         return thesis_estimate(readings, model)
-    return vector_estimate(readings, "thesis" if model == "published" else model)
+    tables = "thesis" if model == "published" else model
+    if method == "least_squares":
+        return least_squares_estimate(readings, tables)
+    return vector_estimate(readings, tables)
 
 
-__all__ = ["Estimate", "estimate", "thesis_estimate", "vector_estimate", "METHODS"]
+__all__ = ["Estimate", "estimate", "thesis_estimate", "vector_estimate", "least_squares_estimate", "METHODS"]

@@ -12,7 +12,7 @@ import numpy as np
 from scipy.interpolate import PchipInterpolator
 
 from . import thesis_data as td
-from .constants import SPACE_TEMPERATURE_K, ZERO_CELSIUS_K
+from .constants import ZERO_CELSIUS_K
 from .spectra import integrate_spectrum, planck_radiance
 
 

@@ -7,14 +7,14 @@ averaged, no anti-alias filter). :data:`THESIS_ELECTRONICS` is that circuit; :fu
 builds the alternative chapter 3 proposes. ``simulate(..., noise=electronics, rng=...)`` uses these
 to turn ideal readings into what the ADC delivers.
 """
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.special import wrightomega
 
 from . import detectors as det
 from . import thesis_data as td
-from .constants import BOLTZMANN_J_K, ELEMENTARY_CHARGE_C, ZERO_CELSIUS_K
+from .constants import BOLTZMANN_J_K, ELEMENTARY_CHARGE_C
 
 ROOM_K = 298.15
 
@@ -198,9 +198,6 @@ class Electronics:
             raise ValueError(f"channel must be 'epd', 'bpw' or 'tps', got {key!r}")
         return getattr(self, key)
 
-    def with_temperature(self, temperature_K):
-        return replace(self, temperature_K=temperature_K)
-
     def read(self, readings, rng):
         """Ideal readings as the ADC delivers them, converted back to A and deg C.
 
@@ -314,12 +311,6 @@ def digitise(adc_voltage_V, adc, analog_noise_V, rng, dither=False):
 def code_to_adc_voltage_V(code, adc):
     """Centre of the mean code's voltage interval."""
     return (np.asarray(code) + 0.5) * adc.lsb_V
-
-
-def object_temperature_to_thermistor_ohm(temperature_C):
-    """The TPS 230's 100 kOhm NTC (beta 3964 K): R(T) = R25 exp(beta (1/T - 1/298.15)), Ohm."""
-    t = np.asarray(temperature_C, dtype=float) + ZERO_CELSIUS_K
-    return 100e3 * np.exp(3964.0 * (1.0 / t - 1.0 / ROOM_K))
 
 
 def electronics_for(readings, bandwidth_hz=1e3, margin=0.05, adc=ADC()):

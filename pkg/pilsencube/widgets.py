@@ -13,8 +13,8 @@ from .attitude import estimate as estimate_attitude
 from .attitude.common import angular_error_deg
 from .earth import angular_radius_deg
 from .electronics import THESIS_ELECTRONICS
-from .geometry import azel_to_vector, vector_to_azel
 from .attitude.thesis import thesis_codes
+from .geometry import FACE_NORMALS, azel_to_vector, vector_to_azel
 from .quantize import pack, quantizers_for
 from .scene import Scene, simulate
 
@@ -134,11 +134,11 @@ class CubeExplorer:
         self.code_text = self.ax_codes.text(0, 1, "", family="monospace", fontsize=8.5, va="top", transform=self.ax_codes.transAxes)
 
     def draw(self):
-        r, e, s = self.readings, self.estimate, self.scene
-        scale = {"sun": max(r.bpw_A.max(), 1e-12)}
-        sun_faces = np.clip(s.sun @ _NORMALS.T, 0, None) * (~s.eclipsed)
-        sun_share = np.where(sun_faces > 0, r.bpw_A / scale["sun"], 0.0)
-        albedo_share = np.where(sun_faces > 0, 0.0, r.bpw_A / scale["sun"])
+        r, s = self.readings, self.scene
+        brightest = max(r.bpw_A.max(), 1e-12)
+        sun_faces = np.clip(s.sun @ FACE_NORMALS.T, 0, None) * (~s.eclipsed)
+        sun_share = np.where(sun_faces > 0, r.bpw_A / brightest, 0.0)
+        albedo_share = np.where(sun_faces > 0, 0.0, r.bpw_A / brightest)
         ir_share = np.clip((r.tps_C + 273.15) / 300.0, 0, 1) ** 4
         self.cube_faces.set_facecolor(plotting.face_colors(sun_share, albedo_share, 0.6 * ir_share))
         for line, vec in ((self.sun_line, s.sun), (self.nadir_line, s.nadir)):
@@ -196,8 +196,6 @@ class CubeExplorer:
             clear_output(wait=True)
             display(self.figure)
 
-
-_NORMALS = np.array([[1, 0, 0], [0, 1, 0], [-1, 0, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], dtype=float)
 
 
 def tumble_animation(frames=24, dpi=60, **values):

@@ -4,7 +4,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import thesis_data as td
-from ..geometry import azel_to_vector, vector_to_azel
+from ..geometry import azel_to_vector
 
 SUN_ERROR_NONE, SUN_ERROR_AT_LEAST, SUN_ERROR_AT_MOST = 0, 1, 2
 
@@ -99,6 +99,3 @@ def angular_error_deg(estimated_vector, true_vector):
     t = t / np.linalg.norm(t, axis=-1, keepdims=True)
     return np.degrees(np.arccos(np.clip(np.sum(e * t, axis=-1), -1, 1)))
 
-
-def true_azel(v):
-    return vector_to_azel(v)

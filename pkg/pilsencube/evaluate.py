@@ -3,6 +3,7 @@ import numpy as np
 
 from .attitude import estimate
 from .attitude.common import angular_error_deg
+from .attitude.thesis import apply_rules
 from .geometry import FACE_NORMALS, as_unit_vectors, vector_to_azel
 from .scene import Scene, simulate
 
@@ -63,23 +64,15 @@ def summary(study, body):
 def exact_rule_azel(direction):
     """The thesis's rules of sec. 5.3.2 applied to exact (unquantised) angles: the geometry alone.
 
-    Each face that faces the direction gets beta = 90 deg - its incidence angle; the rules then give
-    elevation beta(5) or -beta(6) and azimuth beta(2), 360 - beta(4), 180 - beta(2), 180 + beta(4), ...
+    Each face that faces the direction gets beta = 90 deg - its incidence angle, then
+    :func:`pilsencube.attitude.thesis.apply_rules`.
 
     Returns
     -------
     az_deg, el_deg : ndarray
     """
-    d = as_unit_vectors(direction)
-    cosines = d @ FACE_NORMALS.T
-    beta = np.degrees(np.arcsin(np.clip(cosines, 0, 1)))  # 90 - incidence, for faces in front
-    lit = cosines > 1e-12
-    el = np.where(lit[..., 4], beta[..., 4], np.where(lit[..., 5], -beta[..., 5], 0.0))
-    x1, y2, x3, y4 = lit[..., 0], lit[..., 1], lit[..., 2], lit[..., 3]
-    b2, b4 = beta[..., 1], beta[..., 3]
-    az = np.select([x1 & y2, x1 & y4, x1, x3 & y2, x3 & y4, x3, y2, y4],
-                   [b2, 360 - b4, 0 * b2, 180 - b2, 180 + b4, 180 + 0 * b2, 90 + 0 * b2, 270 + 0 * b2], default=np.nan) % 360
-    return az, el
+    cosines = as_unit_vectors(direction) @ FACE_NORMALS.T
+    return apply_rules(cosines > 1e-12, np.degrees(np.arcsin(np.clip(cosines, 0, 1))))
 
 
 __all__ = ["fibonacci_sphere", "uniform_scenes", "error_study", "summary", "exact_rule_azel"]

@@ -22,29 +22,35 @@ def _angle(code):
     return face_plane_angle_deg(np.clip(code, 0, CODE_UNLIT))
 
 
-def azel_from_codes(codes):
-    """Sec. 5.3.2's rules (script D.5, lines on ``ELsunEPD`` and ``AZsunEPD``) on a code matrix (..., 6).
+def apply_rules(lit, beta_deg):
+    """Sec. 5.3.2's rules on which faces are lit and each face's angle above its plane (beta, deg).
 
-    Elevation from face 5 (+) or 6 (-) with Table C.3, else 0. Azimuth: faces 1 and 2 lit -> beta(2);
-    1 and 4 -> 360 - beta(4); 1 only -> 0; 3 and 2 -> 180 - beta(2); 3 and 4 -> 180 + beta(4); 3 only -> 180;
-    2 only -> 90; 4 only -> 270; beta = 90 deg - bin centre. A face counts as lit when its code is 0-18.
+    Elevation beta(5) or -beta(6), else 0. Azimuth: faces 1 and 2 lit -> beta(2); 1 and 4 -> 360 - beta(4);
+    1 only -> 0; 3 and 2 -> 180 - beta(2); 3 and 4 -> 180 + beta(4); 3 only -> 180; 2 only -> 90; 4 only -> 270.
 
     Returns
     -------
     az_deg, el_deg : ndarray, NaN where no face is lit (azimuth: where no side face is lit).
     """
-    k = np.asarray(codes)
-    lit = k < CODE_UNLIT
-    el = np.where(lit[..., 4], _angle(k[..., 4]), np.where(lit[..., 5], -_angle(k[..., 5]), 0.0))
+    el = np.where(lit[..., 4], beta_deg[..., 4], np.where(lit[..., 5], -beta_deg[..., 5], 0.0))
     x1, y2, x3, y4 = lit[..., 0], lit[..., 1], lit[..., 2], lit[..., 3]
-    b2, b4 = _angle(k[..., 1]), _angle(k[..., 3])
+    b2, b4 = beta_deg[..., 1], beta_deg[..., 3]
+    zero = 0.0 * b2
     az = np.select(
         [x1 & y2, x1 & y4, x1, x3 & y2, x3 & y4, x3, y2, y4],
-        [b2, 360.0 - b4, 0.0 * b2, 180.0 - b2, 180.0 + b4, 180.0 + 0 * b2, 90.0 + 0 * b2, 270.0 + 0 * b2],
+        [b2, 360.0 - b4, zero, 180.0 - b2, 180.0 + b4, 180.0 + zero, 90.0 + zero, 270.0 + zero],
         default=np.nan,
     ) % 360.0
-    none = ~np.any(lit, axis=-1)
-    return az, np.where(none, np.nan, el)
+    return az, np.where(np.any(lit, axis=-1), el, np.nan)
+
+
+def azel_from_codes(codes):
+    """The rules (script D.5, the ``ELsunEPD`` and ``AZsunEPD`` blocks) on a code matrix (..., 6).
+
+    A face counts as lit when its code is 0-18; beta = 90 deg - the bin centre (Table C.3).
+    """
+    k = np.asarray(codes)
+    return apply_rules(k < CODE_UNLIT, _angle(k))
 
 
 def thesis_codes(readings, quantizers):

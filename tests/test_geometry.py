@@ -61,7 +61,7 @@ def test_yaw_90_moves_face_1_to_face_2():
 
 @pytest.mark.parametrize("bad", [[0, 0, 0], [np.nan, 0, 1], [1, 2], [[1, 0, np.inf]]])
 def test_bad_vectors_raise(bad):
-    with pytest.raises(ValueError, match="v"):
+    with pytest.raises(ValueError, match=r"^v (must|contains)"):
         pc.vector_to_azel(bad)
 
 

@@ -13,8 +13,9 @@ from functools import lru_cache
 
 import numpy as np
 
-from .constants import EARTH_RADIUS_M
+from .constants import EARTH_RADIUS_M, SOLAR_CONSTANT_W_M2
 from .geometry import FACE_NORMALS
+from .spectra import planck_radiance, stefan_boltzmann_exitance
 
 
 def _altitude_m(altitude_km):
@@ -241,16 +242,12 @@ def earth_ir_spectral_irradiance(wavelength_m, incidence_deg, altitude_km, tempe
     The Earth as a blackbody sphere at ``temperature_K``: E(lambda) = pi B(lambda, T) F(theta, h), F the
     plate-to-sphere view factor. Broadcast: wavelength along the last axis of the result.
     """
-    from .spectra import planck_radiance
-
     f = plate_sphere_view_factor(incidence_deg, altitude_km)
     return np.pi * planck_radiance(np.asarray(wavelength_m), temperature_K) * np.asarray(f)[..., None]
 
 
 def earth_ir_irradiance_W_m2(incidence_deg, altitude_km, temperature_K=288.0):
     """Total irradiance of the Earth's emission on a flat plate: sigma T^4 F(theta, h), W/m^2."""
-    from .spectra import stefan_boltzmann_exitance
-
     return stefan_boltzmann_exitance(temperature_K) * plate_sphere_view_factor(incidence_deg, altitude_km)
 
 
@@ -274,8 +271,6 @@ def albedo_irradiance_W_m2(sun, nadir, altitude_km, albedo=0.30, model="physical
     -------
     ndarray, shape (..., 6)
     """
-    from .constants import SOLAR_CONSTANT_W_M2
-
     s0 = SOLAR_CONSTANT_W_M2 if solar_constant_W_m2 is None else solar_constant_W_m2
     sun = np.asarray(sun, dtype=float)
     nadir = np.asarray(nadir, dtype=float)

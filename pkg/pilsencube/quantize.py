@@ -6,6 +6,7 @@ below the 90 deg value. Six codes side by side, face 1 in the most significant b
 unique vector; 11111 (31) marks a face not lit or not used.
 """
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -148,8 +149,6 @@ def model_curves(model):
     """
     return _model_curves(model)
 
-
-from functools import lru_cache  # noqa: E402
 
 
 @lru_cache(maxsize=2)

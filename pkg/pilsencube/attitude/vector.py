@@ -12,8 +12,9 @@ that sees the Earth, which leaves the Sun undetermined or wrong whenever the two
 """
 import numpy as np
 
-from ..geometry import vector_to_azel
+from ..geometry import azel_to_vector, vector_to_azel
 from ..quantize import model_curves
+from ..scene import Scene, simulate
 from .common import Estimate, combine, face_split
 
 
@@ -46,9 +47,6 @@ def _sun_without_albedo(readings, nadir, model, curves, passes=3):
     Each pass predicts the albedo of both photodiodes with one forward-model call, for the Earth
     estimate and the Sun estimate of the pass before (the physical model's albedo depends on it).
     """
-    from ..geometry import azel_to_vector
-    from ..scene import Scene, simulate
-
     keys = (("epd", "epd_A"), ("bpw", "bpw_A"))
     values = {key: getattr(readings, name) for key, name in keys}
     floors = {key: curves[f"{key}_sun"][1][0] * 1e-3 for key, _ in keys}  # below 0.1 % of normal incidence: not the Sun
@@ -67,8 +65,6 @@ def _sun_without_albedo(readings, nadir, model, curves, passes=3):
 
 def vector_estimate(readings, model="thesis"):
     """See :func:`pilsencube.estimate` (method="vector")."""
-    from ..geometry import azel_to_vector
-
     curves = model_curves(model)
     epd, bpw, tps = readings.epd_A, readings.bpw_A, readings.tps_C
     earth_used, _, _ = face_split(tps)
@@ -77,10 +73,10 @@ def vector_estimate(readings, model="thesis"):
         "earth_bpw": _from_faces(bpw, earth_used, curves["bpw_albedo"]),
     }
     angle_deg, tcurve = curves["tps"]
-    floor = tcurve.min()
-    seen = tps > floor + 0.01 * (tcurve.max() - floor)
-    theta = _invert(tps, angle_deg, tcurve)
-    cos_tps = np.where(seen, np.cos(np.radians(theta)), np.cos(np.radians(angle_deg[np.argmax(tcurve <= floor + 0.01 * (tcurve.max() - floor))])))
+    # Below 1 % of the curve's span above its floor a face sees no Earth: put it at the angle where that begins.
+    blind = tcurve.min() + 0.01 * (tcurve.max() - tcurve.min())
+    theta = np.where(tps > blind, _invert(tps, angle_deg, tcurve), angle_deg[np.argmax(tcurve <= blind)])
+    cos_tps = np.cos(np.radians(theta))
     per["earth_tps"] = _direction(cos_tps)
     az_e, el_e = per["earth_tps"]
     nadir = np.where(np.isfinite(az_e)[..., None], azel_to_vector(np.nan_to_num(az_e), np.nan_to_num(el_e)), np.nan)

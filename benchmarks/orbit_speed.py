@@ -2,7 +2,8 @@
 
 The pipeline: SGP4 + TEME -> GCRS, the Sun, nadir pointing, body-frame scenes, simulate, estimate (the
 vector estimator, told the orbit's mean altitude), the reference vectors, full_attitude (Wahba). Each
-stage is timed once (one run, after a warm-up orbit that fills the caches: tables, skyfield's timescale).
+stage is timed in each of REPEATS runs of the whole pipeline, and its fastest time kept (after a warm-up orbit
+that fills the caches: tables, skyfield's timescale): a shared machine's hiccups inflate single timings.
 
 Run: .venv/bin/python benchmarks/orbit_speed.py [method]   (prints the stage times and the ratio, JSON)
 """
@@ -14,6 +15,8 @@ import numpy as np
 
 import pilsencube as pc
 from pilsencube import orbit
+
+REPEATS = 5
 
 
 def pipeline(orb, t, method, electronics=None, rng=None):
@@ -40,11 +43,21 @@ def pipeline(orb, t, method, electronics=None, rng=None):
     return stages, orbit.attitude_error_deg(rotation, attitude), scenes
 
 
+def fastest(orb, t, method, electronics=None, seed=None):
+    """Each stage's fastest time over REPEATS runs (the same noise draws each run), and the last run's results."""
+    best = None
+    for _ in range(REPEATS):
+        rng = None if seed is None else np.random.default_rng(seed)
+        stages, error, scenes = pipeline(orb, t, method, electronics, rng)
+        best = stages if best is None else {k: min(v, best[k]) for k, v in stages.items()}
+    return best, error, scenes
+
+
 def main(method="vector"):
     orb = orbit.example_orbit()
     t = orbit.time_range(orb.epoch, 5800.0, 1.0)
     pipeline(orb, t[:50], method)  # warm-up: skyfield's timescale, the estimator's tables
-    stages, error, scenes = pipeline(orb, t, method)
+    stages, error, scenes = fastest(orb, t, method)
     total = sum(stages.values())
     result = {"samples": int(t.size), "method": method, "stages_s": stages, "total_s": total,
               "ratio_to_simulate": total / stages["simulate"],
@@ -54,7 +67,7 @@ def main(method="vector"):
     # With the proposed electronics (noise): the readout is part of simulate then.
     ideal = pc.simulate(scenes)
     electronics = pc.electronics.electronics_for(ideal)
-    noisy, error, _ = pipeline(orb, t, method, electronics, np.random.default_rng(0))
+    noisy, error, _ = fastest(orb, t, method, electronics, seed=0)
     result["with_noise"] = {"stages_s": noisy, "ratio_to_simulate": sum(noisy.values()) / noisy["simulate"],
                             "attitude_error_median_deg": float(np.nanmedian(np.linalg.norm(error, axis=-1)))}
     json.dump(result, sys.stdout, indent=1)

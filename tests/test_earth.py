@@ -75,6 +75,18 @@ def test_cap_integrals_are_converged(altitude, rng):
             assert np.max(np.abs(used[d, k] - reference[d, k])) < 0.005 * reference[d, k].max(), (d, k)
 
 
+def test_one_altitude_shares_the_nodes_and_changes_nothing(rng):
+    sun, nadir = random_unit_vectors(rng, 40), random_unit_vectors(rng, 40)
+    table = earth.response_table([det.EPD365.angular_response, det.TPS230.angular_response])
+    shared = earth.cap_quadrature(sun, nadir, np.full(40, 700.0))
+    assert shared.local.shape == (96, 3) and shared.weights_sr.shape == (40, 96)
+    batch = earth.cap_integrals(sun, nadir, np.full(40, 700.0), table)
+    one_by_one = np.stack([earth.cap_integrals(sun[i], nadir[i], 700.0, table) for i in range(40)], axis=-2)
+    np.testing.assert_allclose(batch, one_by_one, rtol=1e-6, atol=1e-12)  # float32 lookups, same nodes
+    mixed = earth.cap_integrals(sun, nadir, np.r_[np.full(39, 700.0), 700.0 + 1e-9], table)
+    np.testing.assert_allclose(batch, mixed, rtol=1e-6, atol=1e-12)
+
+
 def test_albedo_irradiance_uses_the_cap_integral(rng):
     sun, nadir = random_unit_vectors(rng, 20), random_unit_vectors(rng, 20)
     kernel = earth.cap_integrals(sun, nadir, np.full(20, 600.0), earth.response_table([lambda c: c]))[0, 0]

@@ -184,6 +184,33 @@ def test_sun_direct_false_leaves_only_the_earth(rng):
         assert np.all(away.bpw_A[[2]] == 0)  # face 3 faces away from the Earth
 
 
+@pytest.mark.parametrize("model", MODELS)
+def test_earth_and_total_is_simulate_without_and_with_the_sun(model, rng):
+    from pilsencube import scene
+
+    n = scene.BLOCK + 7  # across a block boundary
+    s = pc.Scene(sun=random_unit_vectors(rng, n), nadir=random_unit_vectors(rng, n), altitude_km=rng.uniform(400, 900, n))
+    earth_only, total = scene.earth_and_total(s, model)
+    for got, want in ((earth_only, pc.simulate(s, model, sun_direct=False)), (total, pc.simulate(s, model))):
+        for name in ("epd_A", "bpw_A", "tps_C"):
+            np.testing.assert_allclose(getattr(got, name), getattr(want, name), rtol=1e-12, atol=1e-25, err_msg=name)
+    with pytest.raises(ValueError, match="scene"):
+        scene.earth_and_total("not a scene")
+    with pytest.raises(ValueError, match="model"):
+        scene.earth_and_total(s, "sphere")
+
+
+def test_fewer_cap_nodes_are_coarser_but_close(rng):
+    s = pc.Scene(sun=random_unit_vectors(rng, 400), nadir=random_unit_vectors(rng, 400))
+    fine = pc.simulate(s, sun_direct=False)
+    coarse = pc.simulate(s, sun_direct=False, cap_nodes=(3, 8))
+    # Albedo alone: within 1.5 % of the brightest face (median 0.4 %), and not the same numbers.
+    error = np.abs(coarse.bpw_A - fine.bpw_A).max(axis=-1) / fine.bpw_A.max(axis=-1).clip(1e-30)
+    lit = fine.bpw_A.max(axis=-1) > 0.05 * fine.bpw_A.max()
+    assert np.median(error[lit]) < 0.006 and np.percentile(error[lit], 95) < 0.015
+    assert np.any(coarse.bpw_A != fine.bpw_A)
+
+
 def test_face_sweep_geometry():
     angles = np.array([0.0, 30.0, 90.0, 150.0])
     sun = face_sweep(angles, "sun")

@@ -110,8 +110,9 @@ class CapQuadrature:
 
     Attributes
     ----------
-    local : ndarray, shape (..., M, 3)
-        Node directions in each scene's cap frame (x: towards the Sun's projection, y, z: nadir).
+    local : ndarray, shape (..., M, 3) or (M, 3)
+        Node directions in each scene's cap frame (x: towards the Sun's projection, y, z: nadir); one
+        (M, 3) array for the whole batch when every scene has the same altitude.
     basis : ndarray, shape (..., 3, 3)
         Rows: that frame's axes in the scenes' frame.
     weights_sr : ndarray, shape (..., M)
@@ -161,7 +162,10 @@ def cap_quadrature(sun, nadir, altitude_km, n_radial=CAP_NODES[0], n_azimuth=CAP
     altitude_km = np.asarray(altitude_km, dtype=float)
     shape = np.broadcast_shapes(sun.shape[:-1], altitude_km.shape)
     sun, nadir = np.broadcast_to(sun, shape + (3,)), np.broadcast_to(nadir, shape + (3,))
-    rho = angular_radius_rad(np.broadcast_to(altitude_km, shape))[..., None]  # (..., 1)
+    altitude_km = np.broadcast_to(altitude_km, shape)
+    # One altitude for the whole batch (an estimator's assumed scene): the nodes' cap coordinates are shared.
+    shared = altitude_km.size > 1 and np.all(altitude_km == altitude_km.flat[0])
+    rho = angular_radius_rad(altitude_km.flat[0] if shared else altitude_km)[..., None]  # (..., 1) or (1,)
     h_ratio = 1.0 / np.sin(rho)
     up = -nadir
     cos_sun_zenith = np.sum(sun * up, axis=-1, keepdims=True)
@@ -181,7 +185,7 @@ def cap_quadrature(sun, nadir, altitude_km, n_radial=CAP_NODES[0], n_azimuth=CAP
     sin_eta = np.sqrt(1 - mu**2)
     # Earth central angle between the sub-cube point and the ground point seen at eta.
     central = np.arcsin(np.clip(h_ratio * sin_eta, -1, 1)) - np.arccos(mu)
-    batch = mu.shape[:-1]
+    batch = mu.shape[:-1]  # () when the nodes are shared
     nodes = n_radial * n_azimuth
     # Direction of node (eta, psi): sin(eta) cos(psi) x + sin(eta) sin(psi) y + cos(eta) nadir.
     coef = np.empty(batch + (n_radial, n_azimuth, 3))
@@ -189,9 +193,10 @@ def cap_quadrature(sun, nadir, altitude_km, n_radial=CAP_NODES[0], n_azimuth=CAP
     coef[..., 1] = sin_eta[..., None] * np.sin(psi)
     coef[..., 2] = mu[..., None]
     basis = np.stack([x_axis, y_axis, nadir], axis=-2)  # (..., 3, 3)
-    weights = np.broadcast_to(((1 - cos_rho) / 2 * gl_w)[..., None] * (2 * np.pi / n_azimuth), batch + (n_radial, n_azimuth))
+    weights = ((1 - cos_rho) / 2 * gl_w)[..., None] * (2 * np.pi / n_azimuth) * np.ones(n_azimuth)
+    weights = np.broadcast_to(weights.reshape(batch + (nodes,)), shape + (nodes,))
     cos_sz = (np.sin(central)[..., None] * np.cos(psi)) * sin_sun_zenith[..., None] + np.cos(central)[..., None] * cos_sun_zenith[..., None]
-    return CapQuadrature(coef.reshape(batch + (nodes, 3)), basis, weights.reshape(batch + (nodes,)), cos_sz.reshape(batch + (nodes,)))
+    return CapQuadrature(coef.reshape(batch + (nodes, 3)), basis, weights, cos_sz.reshape(shape + (nodes,)))
 
 
 def response_table(angular_responses, size=2048):
@@ -245,7 +250,7 @@ def face_kernels(cap, table, radiance_weights):
     return np.moveaxis(sums, [-1, -3], [0, 1])
 
 
-def cap_integrals(sun, nadir, altitude_km, table):
+def cap_integrals(sun, nadir, altitude_km, table, nodes=CAP_NODES):
     """The visible cap integrated against each face's angular responses: the Earth's two sources.
 
     The one quadrature behind the physical model's albedo and Earth infrared (:func:`pilsencube.simulate`)
@@ -260,6 +265,9 @@ def cap_integrals(sun, nadir, altitude_km, table):
     altitude_km : ndarray, shape (...)
     table : ndarray, shape (K + 1, D)
         Angular responses from :func:`response_table`.
+    nodes : (int, int)
+        Nodes in cos(eta) and in azimuth. Fewer are faster and coarser: (3, 8) costs about a third of
+        the default and stays within ~0.4 % (median) of the brightest face.
 
     Returns
     -------
@@ -268,7 +276,7 @@ def cap_integrals(sun, nadir, altitude_km, table):
         the Sun's elevation there (times a E / pi: the Lambertian albedo radiance); index 1:
         ``sum w_sr g(n . d)``, the Earth's disk as the face sees it (times a radiance: its emission), sr.
     """
-    cap = cap_quadrature(sun, nadir, altitude_km)
+    cap = cap_quadrature(sun, nadir, altitude_km, *nodes)
     return face_kernels(cap, table, [np.clip(cap.cos_solar_zenith, 0.0, None), np.ones_like(cap.weights_sr)])
 
 

@@ -13,7 +13,7 @@ import numpy as np
 from . import detectors as det
 from .constants import (DEFAULT_ALTITUDE_KM, EARTH_ALBEDO, EARTH_TEMPERATURE_K, MAX_ALTITUDE_KM, SPACE_TEMPERATURE_K,
                         ZERO_CELSIUS_K)
-from .earth import cap_integrals, in_eclipse, plate_sphere_view_factor, response_table
+from .earth import CAP_NODES, cap_integrals, in_eclipse, plate_sphere_view_factor, response_table
 from .geometry import FACE_NORMALS, as_float_array, as_unit_vectors
 from .spectra import am0_spectrum
 
@@ -75,6 +75,18 @@ class Scene:
         for name, value in scalars.items():
             object.__setattr__(self, name, np.array(np.broadcast_to(value, shape)))
 
+    @classmethod
+    def _trusted(cls, **values):
+        """A Scene from arrays already checked, normalised and of one batch shape: no validation, no copies.
+
+        For the package's own inner loops (blocks of a batch, an estimator's trial scenes), where the
+        checks of ``__init__`` would cost as much as the arithmetic.
+        """
+        scene = object.__new__(cls)
+        for name, value in values.items():
+            object.__setattr__(scene, name, value)
+        return scene
+
     @property
     def shape(self):
         """Batch shape."""
@@ -134,7 +146,7 @@ class Readings:
         return self.epd_A.shape[:-1]
 
 
-def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True):
+def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True, cap_nodes=CAP_NODES):
     """The 18 detector readings of every scene of a batch.
 
     Parameters
@@ -162,7 +174,10 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True):
         Required with ``noise``: the noise draws.
     sun_direct : bool
         ``False`` leaves the Sun's direct light out (every detector): what the Earth alone gives, e.g.
-        to predict and remove albedo.
+        to predict and remove albedo (:func:`earth_and_total` gives both from one quadrature).
+    cap_nodes : (int, int)
+        The physical model's cap quadrature (:func:`pilsencube.earth.cap_integrals`): nodes in cos(eta)
+        and in azimuth. Fewer nodes are faster and coarser, for an estimator's early iterations.
 
     Returns
     -------
@@ -177,13 +192,9 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True):
         raise ValueError(f"noise must be None or an Electronics, got {type(noise).__name__}")
     if model == "thesis":
         ideal = _simulate_thesis(scene, sun_direct)
-    elif int(np.prod(scene.shape)) <= BLOCK:
-        ideal = _simulate_physical(scene, sun_direct)
     else:
-        flat = scene.reshape(-1)
-        parts = [_simulate_physical(_slice(flat, start), sun_direct) for start in range(0, flat.shape[0], BLOCK)]
-        ideal = Readings(**{name: np.concatenate([getattr(p, name) for p in parts]).reshape(scene.shape + (6,))
-                            for name in READING_FIELDS}, model=model)
+        (ideal,) = _blocked(scene, lambda block: _simulate_physical(block, ("total" if sun_direct else "earth",),
+                                                                     cap_nodes))
     if noise is None:
         return ideal
     if int(np.prod(scene.shape)) <= BLOCK:
@@ -194,6 +205,26 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True):
              for start in range(0, flat["epd_A"].shape[0], BLOCK)]
     return Readings(**{name: np.concatenate([getattr(p, name) for p in parts]).reshape(scene.shape + (6,))
                        for name in READING_FIELDS}, model=model)
+
+
+def earth_and_total(scene, model="physical", cap_nodes=CAP_NODES):
+    """What the Earth alone gives and what every source gives, from one cap quadrature.
+
+    The same as ``simulate(scene, model, sun_direct=False)`` and ``simulate(scene, model)``, at the cost
+    of one call: for estimators that predict the Earth's share of the readings (albedo, and the Sun's
+    heat on the thermopiles as the difference of the two).
+
+    Returns
+    -------
+    earth_only, total : Readings
+    """
+    if not isinstance(scene, Scene):
+        raise ValueError(f"scene must be a pilsencube.Scene, got {type(scene).__name__}")
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    if model == "thesis":
+        return _simulate_thesis(scene, False), _simulate_thesis(scene, True)
+    return _blocked(scene, lambda block: _simulate_physical(block, ("earth", "total"), cap_nodes))
 
 
 def face_sweep(angle_deg, source="sun", model="physical", altitude_km=DEFAULT_ALTITUDE_KM, albedo=EARTH_ALBEDO,
@@ -240,7 +271,18 @@ def face_sweep(angle_deg, source="sun", model="physical", altitude_km=DEFAULT_AL
 
 
 def _slice(flat, start):
-    return Scene(**{f.name: getattr(flat, f.name)[start:start + BLOCK] for f in fields(flat)})
+    return Scene._trusted(**{f.name: getattr(flat, f.name)[start:start + BLOCK] for f in fields(flat)})
+
+
+def _blocked(scene, readings_of):
+    """``readings_of`` (a Scene -> tuple of Readings) applied block by block: bounded memory, same result."""
+    if int(np.prod(scene.shape)) <= BLOCK:
+        return readings_of(scene)
+    flat = Scene._trusted(**{f.name: getattr(scene, f.name).reshape((-1,) + getattr(scene, f.name).shape[len(scene.shape):])
+                             for f in fields(scene)})
+    parts = [readings_of(_slice(flat, start)) for start in range(0, flat.shape[0], BLOCK)]
+    return tuple(Readings(**{name: np.concatenate([getattr(p[k], name) for p in parts]).reshape(scene.shape + (6,))
+                             for name in READING_FIELDS}, model="physical") for k in range(len(parts[0])))
 
 
 def _simulate_thesis(scene, sun_direct=True):
@@ -273,23 +315,29 @@ def _response_table():
     return response_table([det.EPD365.angular_response, det.BPW21.angular_response, det.TPS230.angular_response])
 
 
-def _simulate_physical(scene, sun_direct=True):
+def _simulate_physical(scene, parts=("total",), cap_nodes=CAP_NODES):
+    """Physical readings for each of ``parts``: "earth" (no direct Sun) or "total", one cap quadrature."""
     sun_band = _solar_band_responses()
-    lit = ~scene.eclipsed[..., None] & sun_direct
+    sunlit = ~scene.eclipsed[..., None]
     cos_sun = scene.sun @ FACE_NORMALS.T
-    detectors = (det.EPD365, det.BPW21, det.TPS230)
     # (detector, [albedo, Earth view], ..., 6): Lambertian albedo radiance a E cos(sz) / pi per node.
-    kernels = cap_integrals(scene.sun, scene.nadir, scene.altitude_km, _response_table())
+    kernels = cap_integrals(scene.sun, scene.nadir, scene.altitude_km, _response_table(), cap_nodes)
     albedo_over_pi = scene.albedo[..., None] / np.pi
-    out = {}
-    for i, (key, d) in enumerate(zip(("epd", "bpw"), detectors[:2])):
-        out[key] = d.area_m2 * sun_band[key] * (lit * d.angular_response(cos_sun) + albedo_over_pi * kernels[i, 0])
+    earth = {key: d.area_m2 * sun_band[key] * albedo_over_pi * kernels[i, 0]
+             for i, (key, d) in enumerate((("epd", det.EPD365), ("bpw", det.BPW21)))}
     omega = det.tps_weighted_solid_angle_sr()
     earth_view = kernels[2, 1]
-    radiance = (
-        sun_band["tps"] * (lit * det.TPS230.angular_response(cos_sun) + albedo_over_pi * kernels[2, 0])
-        + det.tps_band_radiance(scene.earth_temperature_K)[..., None] * earth_view
-        + det.tps_band_radiance(SPACE_TEMPERATURE_K) * (omega - earth_view)
-    ) / omega
-    tps = det.tps_apparent_temperature_C(det.tps_output_V(radiance))
-    return Readings(epd_A=out["epd"], bpw_A=out["bpw"], tps_C=tps, model="physical")
+    earth_radiance = (sun_band["tps"] * albedo_over_pi * kernels[2, 0]
+                      + det.tps_band_radiance(scene.earth_temperature_K)[..., None] * earth_view
+                      + det.tps_band_radiance(SPACE_TEMPERATURE_K) * (omega - earth_view)) / omega
+    out = []
+    for part in parts:
+        if part == "earth":
+            currents, radiance = earth, earth_radiance
+        else:
+            currents = {key: earth[key] + d.area_m2 * sun_band[key] * sunlit * d.angular_response(cos_sun)
+                        for key, d in (("epd", det.EPD365), ("bpw", det.BPW21))}
+            radiance = earth_radiance + sun_band["tps"] * sunlit * det.TPS230.angular_response(cos_sun) / omega
+        tps = det.tps_apparent_temperature_C(det.tps_output_V(radiance))
+        out.append(Readings(epd_A=currents["epd"], bpw_A=currents["bpw"], tps_C=tps, model="physical"))
+    return tuple(out)

@@ -95,7 +95,10 @@ def estimate(readings, method="thesis", model=None, altitude_km=DEFAULT_ALTITUDE
                          None if temperature == _UNKNOWN else temperature, electronics=electronics)
     flat = assumed.reshape(-1, 3)
     n = flat.shape[0]
-    distinct, which = np.unique(flat, axis=0, return_inverse=True)
+    if n and np.all(flat == flat[0]):  # one assumed scene (the usual case): no sort needed
+        distinct, which = flat[:1], np.zeros(n, dtype=int)
+    else:
+        distinct, which = np.unique(flat, axis=0, return_inverse=True)
     block = BLOCKS.get(method, n)
     if len(distinct) <= 1 and n <= block:
         values = distinct[0] if len(distinct) else (DEFAULT_ALTITUDE_KM, EARTH_ALBEDO, EARTH_TEMPERATURE_K)

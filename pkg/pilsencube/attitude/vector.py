@@ -15,11 +15,15 @@ the Sun undetermined or wrong whenever the two share a face.
 import numpy as np
 
 from ..constants import DEFAULT_ALTITUDE_KM, EARTH_ALBEDO, EARTH_TEMPERATURE_K
-from ..earth import angular_radius_rad
-from ..geometry import FACE_NORMALS, azel_to_vector, vector_to_azel
+from ..earth import CAP_NODES, angular_radius_rad
+from ..geometry import FACE_NORMALS, wrap_azimuth_deg
 from ..quantize import model_curves
-from ..scene import Scene, simulate
+from ..scene import Scene, earth_and_total
 from .common import Estimate, combine, face_split
+
+#: The cap quadrature of every pass but the last: a third of the cost, within ~0.4 % of the brightest face;
+#: the last pass uses the forward model's own (:data:`pilsencube.earth.CAP_NODES`).
+COARSE_CAP_NODES = (3, 8)
 
 
 def _invert(values, angle_deg, curve):
@@ -29,13 +33,17 @@ def _invert(values, angle_deg, curve):
 
 
 def _direction(cosines):
+    """Unit vector from the six faces' cosines (opposite faces differenced), NaN where all are 0."""
     d = np.stack([cosines[..., 0] - cosines[..., 2], cosines[..., 1] - cosines[..., 3], cosines[..., 4] - cosines[..., 5]], -1)
     norm = np.linalg.norm(d, axis=-1, keepdims=True)
     with np.errstate(invalid="ignore", divide="ignore"):
-        d = np.where(norm > 0, d / norm, np.nan)
-    az, el = vector_to_azel(np.nan_to_num(d, nan=1.0))
-    bad = np.isnan(d[..., 0])
-    return np.where(bad, np.nan, az), np.where(bad, np.nan, el)
+        return np.where(norm > 0, d / norm, np.nan)
+
+
+def _azel(d):
+    """(az, el) in deg of unit vectors, NaN where the vector is."""
+    az = wrap_azimuth_deg(np.degrees(np.arctan2(d[..., 1], d[..., 0])))
+    return az, np.degrees(np.arctan2(d[..., 2], np.hypot(d[..., 0], d[..., 1])))
 
 
 def _from_faces(values, mask, curve):
@@ -46,7 +54,7 @@ def _from_faces(values, mask, curve):
 
 
 def _earth_from_tps(tps, curves):
-    """Nadir (az, el) from the six thermopiles, each inverted on the apparent-temperature-vs-nadir-angle curve."""
+    """Nadir (unit vector) from the six thermopiles, each inverted on the temperature-vs-nadir-angle curve."""
     angle_deg, tcurve = curves["tps"]
     # Below 1 % of the curve's span above its floor a face sees no Earth: put it at the angle where that begins.
     blind = tcurve.min() + 0.01 * (tcurve.max() - tcurve.min())
@@ -54,8 +62,12 @@ def _earth_from_tps(tps, curves):
     return _direction(np.cos(np.radians(theta)))
 
 
-def _as_vector(az, el):
-    return np.where(np.isfinite(az)[..., None], azel_to_vector(np.nan_to_num(az), np.nan_to_num(el)), np.nan)
+def _mean_direction(a, b):
+    """The normalised sum of two directions, either alone where the other is NaN (NaN where both are)."""
+    total = np.nan_to_num(a) + np.nan_to_num(b)
+    norm = np.linalg.norm(total, axis=-1, keepdims=True)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(norm > 0, total / norm, np.nan)
 
 
 def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, albedo=EARTH_ALBEDO,
@@ -64,9 +76,10 @@ def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, a
 
     First guesses: nadir from the thermopiles as they read; the Sun from the photodiodes of the faces
     that cannot see the Earth (more than 90 deg + rho from that nadir), where no albedo mixes in, or
-    from every face when none of those is lit. Then ``passes`` times, with one forward-model call for
-    what the Earth alone gives and one with the Sun: nadir from the thermopiles less the Sun's predicted
-    heat, the Sun from the photodiodes less the predicted albedo.
+    from every face when none of those is lit. Then ``passes`` times, with one forward-model call
+    (:func:`pilsencube.scene.earth_and_total`) for the scenes where both directions are known, on
+    :data:`COARSE_CAP_NODES` but for the last: nadir from the thermopiles less the Sun's predicted heat,
+    the Sun from the photodiodes less the predicted albedo.
     """
     assumed = {"altitude_km": altitude_km, "albedo": albedo, "earth_temperature_K": earth_temperature_K}
     curves = model_curves(model, **assumed)
@@ -79,28 +92,34 @@ def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, a
     keys = (("epd", "epd_A"), ("bpw", "bpw_A"))
     values = {key: getattr(readings, name) for key, name in keys}
     floors = {key: curves[f"{key}_sun"][1][0] * 1e-3 for key, _ in keys}  # below 0.1 % of normal incidence: not the Sun
-    nadir = _as_vector(*_earth_from_tps(tps, curves))
+    nadir = _earth_from_tps(tps, curves)
     earthless = np.nan_to_num(nadir @ FACE_NORMALS.T, nan=1.0) < -np.sin(angular_radius_rad(altitude_km))
     for key, _ in keys:
         seen = values[key] > floors[key]
         clean = seen & earthless
         only_clean = np.any(clean, axis=-1, keepdims=True)
         per[f"sun_{key}"] = _from_faces(values[key], np.where(only_clean, clean, seen), curves[f"{key}_sun"])
-    sun = _as_vector(*combine([per["sun_epd"], per["sun_bpw"]]))
+    sun = _mean_direction(per["sun_epd"], per["sun_bpw"])
     heat = np.zeros_like(tps)
-    for _ in range(passes):
-        per["earth_tps"] = _earth_from_tps(tps - heat, curves)
-        nadir = _as_vector(*per["earth_tps"])
-        known = np.isfinite(nadir[..., 0])
-        earth = np.where(known[..., None], nadir, [0.0, 0.0, -1.0])
-        lit = np.isfinite(sun[..., 0])
-        scene = Scene(sun=np.where(lit[..., None], sun, -earth), nadir=earth, **assumed)
-        earth_only = simulate(scene, model=model, sun_direct=False)
-        heat = np.where((lit & known)[..., None], simulate(scene, model=model).tps_C - earth_only.tps_C, 0.0)
-        for key, name in keys:
-            residual = values[key] - np.where(known[..., None], getattr(earth_only, name), 0.0)
+    for step in range(passes):
+        per["earth_tps"] = nadir = _earth_from_tps(tps - heat, curves)
+        # The Earth's share where both directions are known; elsewhere there is no albedo or Sun to predict.
+        rows = np.isfinite(nadir[..., 0]) & np.isfinite(sun[..., 0])
+        earth_share = {key: np.zeros_like(tps) for key, _ in keys}
+        heat = np.zeros_like(tps)
+        if np.any(rows):
+            nodes = CAP_NODES if step == passes - 1 else COARSE_CAP_NODES
+            earth_only, total = earth_and_total(Scene(sun=sun[rows], nadir=nadir[rows], **assumed), model, nodes)
+            heat[rows] = total.tps_C - earth_only.tps_C
+            for key, name in keys:
+                earth_share[key][rows] = getattr(earth_only, name)
+        for key, _ in keys:
+            residual = values[key] - earth_share[key]
             per[f"sun_{key}"] = _from_faces(residual, residual > floors[key], curves[f"{key}_sun"])
-        sun = _as_vector(*combine([per["sun_epd"], per["sun_bpw"]]))
+        sun = _mean_direction(per["sun_epd"], per["sun_bpw"])
+    if passes == 0:
+        per["earth_tps"] = nadir
+    per = {name: _azel(d) for name, d in per.items()}
     sun_az, sun_el = combine([per["sun_epd"], per["sun_bpw"]])
     earth_az, earth_el = per["earth_tps"]
     return Estimate(sun_az=sun_az, sun_el=sun_el, earth_az=earth_az, earth_el=earth_el, per_detector=per, method="vector")

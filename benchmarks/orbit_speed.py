@@ -47,6 +47,8 @@ def fastest(orb, t, method, electronics=None, seed=None):
     """Each stage's fastest time over REPEATS runs (the same noise draws each run), and the last run's results."""
     best = None
     for _ in range(REPEATS):
+        orbit.TLEOrbit.state.cache_clear()  # each run propagates afresh: SGP4 and the Sun once, as a real run does
+        orbit.sun_position_eci_m.cache_clear()
         rng = None if seed is None else np.random.default_rng(seed)
         stages, error, scenes = pipeline(orb, t, method, electronics, rng)
         best = stages if best is None else {k: min(v, best[k]) for k, v in stages.items()}

@@ -101,6 +101,23 @@ def test_tle_state_matches_skyfield_earth_satellite():
     assert np.abs(at.velocity.m_per_s.T - v).max() < 1e-2
 
 
+def test_repeated_states_are_remembered_as_copies(monkeypatch):
+    o, other = orbit.example_orbit(), orbit.from_tle(*orbit.EXAMPLE_TLE)
+    t = orbit.time_range(o.epoch, 600, 10.0)
+    calls = []
+    real = type(o.satrec).sgp4_array
+    monkeypatch.setattr(type(o.satrec), "sgp4_array", lambda self, *a: calls.append(1) or real(self, *a))
+    orbit.TLEOrbit.state.cache_clear()
+    r1, _ = o.state(t)
+    r1[:] = 0.0  # the caller's copy: the remembered state is untouched
+    r2, _ = o.state(t.copy())
+    assert len(calls) == 1 and np.all(np.linalg.norm(r2, axis=-1) > 6.9e6)
+    other.state(t)  # another orbit object, and other times: computed again
+    o.state(t[:-1])
+    assert len(calls) == 3
+    np.testing.assert_array_equal(orbit.sun_position_eci_m(t), orbit.sun_position_eci_m(t.copy()))
+
+
 def test_skyfield_time_is_the_same_utc_instant():
     t = np.array(["1960-03-01T06:00:00.25", "2026-06-21T12:00:00"], dtype="datetime64[ns]")
     utc = orbit.skyfield_time(t).utc

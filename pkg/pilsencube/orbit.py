@@ -20,7 +20,7 @@ Rotations follow the explorer's convention: a :class:`scipy.spatial.transform.Ro
 body vectors into the inertial (or reference) frame, ``v_ref = R.apply(v_body)``.
 """
 from dataclasses import dataclass
-from functools import cached_property, lru_cache
+from functools import cached_property, lru_cache, wraps
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -91,6 +91,29 @@ def skyfield_time(t):
     midnight = times.astype("datetime64[D]")
     days = (midnight - np.datetime64("1970-01-01", "D")).astype(np.int64)
     return _timescale().utc(1970, 1, 1 + days, 0, 0, seconds_since(times, midnight))
+
+
+def _remembers_last_times(fn):
+    """``fn(*objects, t)`` computed once for the same objects and times, its last result handed out as copies.
+
+    An orbit's stages (pointing, scenes, reference vectors) ask for the same instants several times;
+    SGP4 and the Sun's position are the costly part of each. One entry: nothing grows.
+    """
+    last = {}
+
+    @wraps(fn)
+    def wrapper(*args):
+        *objects, t = args
+        times = as_times(t)
+        key = (times.shape, times.tobytes())
+        if last.get("key") != key or len(last["objects"]) != len(objects) or any(
+                a is not b for a, b in zip(last["objects"], objects)):
+            last.update(key=key, objects=objects, value=fn(*objects, times))
+        value = last["value"]
+        return tuple(np.array(v) for v in value) if isinstance(value, tuple) else np.array(value)
+
+    wrapper.cache_clear = last.clear  # as functools.lru_cache's: e.g. for a benchmark's fresh start
+    return wrapper
 
 
 # ------------------------------------------------------------------------------------------- orbits
@@ -204,6 +227,7 @@ class TLEOrbit:
         flat = np.stack([np.interp(offsets, nodes_s, to_gcrs[:, k]) for k in range(9)], axis=-1)
         return flat.reshape(as_times(t).shape + (3, 3))
 
+    @_remembers_last_times
     def state(self, t):
         """Position (m) and velocity (m/s) in the GCRS, each shape ``t.shape + (3,)``.
 
@@ -285,6 +309,7 @@ def precession_matrix(t):
     return _rotation_z(-z) @ _rotation_y(theta) @ _rotation_z(-zeta)
 
 
+@_remembers_last_times
 def sun_position_eci_m(t):
     """Position of the Sun from the Earth's centre in the GCRS, m, shape ``t.shape + (3,)``.
 

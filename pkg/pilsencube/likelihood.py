@@ -11,6 +11,7 @@ TPS 1-6; with an :class:`pilsencube.electronics.Electronics` they are its noise-
 import numpy as np
 
 from . import detectors as det
+from .earth import CAP_NODES
 from .scene import READING_FIELDS, Readings, Scene, simulate
 
 #: The unknowns, in order: the Sun's direction (2 tangent angles, rad), nadir's (2), albedo, Earth temperature (K).
@@ -69,30 +70,39 @@ def moved(scene, delta, free):
     step = np.zeros(np.shape(delta)[:-1] + (len(PARAMETERS),))
     step[..., list(free)] = delta
     sun_basis, nadir_basis = tangent_basis(scene.sun), tangent_basis(scene.nadir)
-    return Scene(sun=scene.sun + np.einsum("...k,...kj->...j", step[..., 0:2], sun_basis),
-                 nadir=scene.nadir + np.einsum("...k,...kj->...j", step[..., 2:4], nadir_basis),
-                 altitude_km=scene.altitude_km,
-                 albedo=np.clip(scene.albedo + step[..., 4], 0.0, 1.0),
-                 earth_temperature_K=np.clip(scene.earth_temperature_K + step[..., 5], 1.0, 2000.0))
+    sun = scene.sun + np.einsum("...k,...kj->...j", step[..., 0:2], sun_basis)
+    nadir = scene.nadir + np.einsum("...k,...kj->...j", step[..., 2:4], nadir_basis)
+    # Unit vectors, values in range, one batch shape: the checks of Scene() would only cost time here.
+    return Scene._trusted(sun=sun / np.linalg.norm(sun, axis=-1, keepdims=True),
+                          nadir=nadir / np.linalg.norm(nadir, axis=-1, keepdims=True),
+                          altitude_km=np.broadcast_to(scene.altitude_km, step.shape[:-1]),
+                          albedo=np.clip(scene.albedo + step[..., 4], 0.0, 1.0),
+                          earth_temperature_K=np.clip(scene.earth_temperature_K + step[..., 5], 1.0, 2000.0))
 
 
-def predicted(scene, model, electronics=None):
-    """Stacked readings the scenes give (..., 18): ideal, or the electronics' noise-free readback."""
-    ideal = simulate(scene, model=model)
+def predicted(scene, model, electronics=None, cap_nodes=CAP_NODES):
+    """Stacked readings the scenes give (..., 18): ideal, or the electronics' noise-free readback.
+
+    ``cap_nodes``: the physical model's cap quadrature (:func:`pilsencube.simulate`).
+    """
+    ideal = simulate(scene, model=model, cap_nodes=cap_nodes)
     return stacked(ideal if electronics is None else electronics.mean_reading(ideal))
 
 
 def displaced(scene, offsets, free):
-    """Copies of the scenes, each moved by one row of ``offsets`` (D, F) along the ``free`` unknowns.
+    """Copies of the scenes, each moved by one row of ``offsets`` along the ``free`` unknowns.
 
-    Returns a Scene of batch shape ``(D,) + scene.shape``: every displacement of every scene, ready for
-    one batched forward-model call.
+    ``offsets``: (D, F), the same D displacements for every scene, or (D,) + scene.shape + (F,), each
+    scene its own. Returns a Scene of batch shape ``(D,) + scene.shape``: every displacement of every
+    scene, ready for one batched forward-model call.
     """
+    offsets = np.asarray(offsets, dtype=float)
     count, shape = len(offsets), scene.shape
-    batch = Scene(**{name: np.broadcast_to(getattr(scene, name), (count,) + getattr(scene, name).shape)
-                     for name in ("sun", "nadir", "altitude_km", "albedo", "earth_temperature_K")})
-    delta = np.broadcast_to(np.reshape(offsets, (count,) + (1,) * len(shape) + (len(free),)),
-                            (count,) + shape + (len(free),))
+    batch = Scene._trusted(**{name: np.broadcast_to(getattr(scene, name), (count,) + getattr(scene, name).shape)
+                              for name in ("sun", "nadir", "altitude_km", "albedo", "earth_temperature_K")})
+    if offsets.ndim == 2:
+        offsets = np.reshape(offsets, (count,) + (1,) * len(shape) + (len(free),))
+    delta = np.broadcast_to(offsets, (count,) + shape + (len(free),))
     return moved(batch, delta, free)
 
 

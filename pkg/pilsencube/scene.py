@@ -20,6 +20,9 @@ from .spectra import am0_spectrum
 MODELS = ("physical", "thesis")
 READING_FIELDS = ("epd_A", "bpw_A", "tps_C")
 FACE_SWEEP_SOURCES = ("sun", "albedo", "earth")
+#: Rows of the angular-response table the cap quadrature looks up (nearest row): fine enough that the
+#: readings move smoothly on the scale of the noise (the maximum-likelihood fit steps through them).
+RESPONSE_TABLE_SIZE = 65536
 #: Scenes per block inside ``simulate(model="physical")``: bounds memory, not a loop over samples.
 BLOCK = 1024
 
@@ -312,7 +315,7 @@ def _solar_band_responses():
 
 @lru_cache(maxsize=1)
 def _response_table():
-    return response_table([det.EPD365.angular_response, det.BPW21.angular_response, det.TPS230.angular_response])
+    return response_table([det.EPD365.angular_response, det.BPW21.angular_response, det.TPS230.angular_response], size=RESPONSE_TABLE_SIZE)
 
 
 def _simulate_physical(scene, parts=("total",), cap_nodes=CAP_NODES):

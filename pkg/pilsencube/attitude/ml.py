@@ -28,12 +28,19 @@ from .vector import vector_estimate
 
 #: Consistency test: the chi-square of the weighted residuals below this quantile of its distribution.
 CONSISTENCY_QUANTILE = 0.999
-#: An accepted step that lowers the chi-square by less than this, or moves a direction by less than
-#: ``CONVERGED_RAD`` (a tenth of the bound's typical size), ends a scene's fit.
-CONVERGED = 1e-3
-CONVERGED_RAD = 1e-5
+#: A scene's fit ends when a Gauss-Newton step could lower its chi-square by less than ``CONVERGED``
+#: (the step is then a tenth of the uncertainty), when an accepted step did, or when an accepted step was
+#: predicted to gain less than ``SETTLED`` (what is left after it is of second order): the chi-square
+#: itself scatters by ~5.
+CONVERGED = 1e-2
+SETTLED = 1.0
+#: An accepted step predicted to gain more than this chi-square came from far away: the Jacobian is
+#: differenced afresh at the new point rather than updated.
+REFRESH = 100.0
 #: Relative noise of ideal readings (no electronics given), and its floor: 1e-4 of the normal-incidence Sun.
 IDEAL_RELATIVE_NOISE = 1e-3
+#: How far outside the Earth's limb a start puts a Sun the photodiodes see, rad (0.2 deg).
+EDGE_MARGIN_RAD = np.radians(0.2)
 CORNERS = np.array([[x, y, z] for x in (1, -1) for y in (1, -1) for z in (1, -1)], dtype=float) / np.sqrt(3)
 
 
@@ -49,45 +56,86 @@ def _predicted(scene, model, electronics):
     return likelihood.measured(likelihood.predicted(scene, model, electronics), electronics)
 
 
-def _fit(scene, observed, sigma, model, electronics, free, iterations):
-    """Levenberg-Marquardt over the ``free`` unknowns of a flat batch of scenes; returns scenes and chi-squares.
+def _forward_jacobian(scene, base, model, electronics, free):
+    """d readings / d unknowns by forward differences from ``base`` (the scenes' own readings), (n, 18, k).
 
-    A scene leaves the loop once an accepted step lowers its chi-square by less than ``CONVERGED``: later
-    iterations work on the scenes still moving only.
+    The k displaced scenes share one batched call; an albedo near 1 steps down, staying inside [0, 1].
+    """
+    steps = likelihood.STEPS[free]
+    signed = np.broadcast_to(steps, scene.shape + (len(free),)).copy()
+    if 4 in free:
+        signed[:, free.index(4)] *= np.where(scene.albedo + steps[free.index(4)] > 1.0, -1.0, 1.0)
+    offsets = np.moveaxis(signed[..., None] * np.eye(len(free)), -2, 0)  # (k, n, k)
+    forward = _predicted(likelihood.displaced(scene, offsets, free), model, electronics)
+    return np.moveaxis((forward - base) / signed.T[..., None], 0, -1)
+
+
+def _fit(scene, observed, sigma, model, electronics, free, iterations):
+    """Levenberg-Marquardt over the ``free`` unknowns of a flat batch of scenes.
+
+    The Jacobian is computed by forward differences at the start, then kept up to date by Broyden's
+    rank-one update from each trial step's readings (accepted or not): near the fit an iteration costs
+    one forward-model call. After a long step (``REFRESH``) or two failed ones it is differenced again. A scene leaves the loop once converged (``CONVERGED``, ``SETTLED``): later
+    iterations work on the scenes still moving only. Returns the fitted scenes, their chi-squares and
+    each scene's last Jacobian (n, 18, len(free)).
     """
     steps = likelihood.STEPS[free]
     k = len(free)
     eye = np.eye(k)
     base = _predicted(scene, model, electronics)
     cost = np.sum(((observed - base) / sigma) ** 2, axis=-1)
+    jacobians = _forward_jacobian(scene, base, model, electronics, free)
     damping = np.full(cost.shape, 1e-3)
+    rejected = np.zeros(cost.shape, dtype=int)
     active = np.arange(cost.size)
     for _ in range(iterations):
         if active.size == 0:
             break
-        now, obs, sig = _rows(scene, active), observed[active], sigma[active]
-        # Forward differences: the k displaced scenes share one batched call.
-        forward = _predicted(likelihood.displaced(now, np.diag(steps), free), model, electronics)
-        jac = np.moveaxis((forward - base[active]) / steps[:, None, None], 0, -1)  # (n, 18, k)
+        now, obs, sig, jac = _rows(scene, active), observed[active], sigma[active], jacobians[active]
         weighted = jac / sig[..., None]
         jtj = np.swapaxes(weighted, -1, -2) @ weighted
         grad = np.swapaxes(weighted, -1, -2) @ ((obs - base[active]) / sig)[..., None]
-        lhs = jtj + damping[active, None, None] * (np.diagonal(jtj, axis1=-2, axis2=-1)[..., None] * eye + 1e-12 * eye)
+        # Marquardt's scaling, with a floor relative to the largest curvature: an unknown the readings
+        # barely see takes small steps, not huge ones from round-off.
+        diagonal = np.diagonal(jtj, axis1=-2, axis2=-1)
+        floor = 1e-9 * np.max(diagonal, axis=-1, keepdims=True) + 1e-300
+        lhs = jtj + damping[active, None, None] * np.maximum(diagonal, floor)[..., None] * eye
         with np.errstate(invalid="ignore"):
             step = np.linalg.solve(lhs, grad)[..., 0]
-        trial = likelihood.moved(now, np.where(np.isfinite(step), step, 0.0), free)
+            # What an undamped Gauss-Newton step could gain, on the local quadratic model.
+            reachable = np.sum(grad[..., 0] * np.linalg.solve(jtj + floor[..., None] * eye, grad)[..., 0], axis=-1)
+        step = np.where(np.isfinite(step), step, 0.0)
+        trial = likelihood.moved(now, step, free)
         trial_base = _predicted(trial, model, electronics)
         trial_cost = np.sum(((obs - trial_base) / sig) ** 2, axis=-1)
+        # Broyden: the readings moved by (trial - base) for the unknowns' change; scaled by the steps so
+        # that radians, albedo and kelvins weigh alike.
+        taken = step.copy()
+        for col, name in ((4, "albedo"), (5, "earth_temperature_K")):
+            if col in free:
+                taken[:, free.index(col)] = getattr(trial, name) - getattr(now, name)
+        weights = taken / steps**2
+        norm = np.sum(taken * weights, axis=-1)
+        update = ((trial_base - base[active]) - np.einsum("nij,nj->ni", jac, taken))[..., None] * weights[:, None, :]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            jacobians[active] = np.where((norm > 0)[:, None, None], jac + update / norm[:, None, None], jac)
         better = trial_cost < cost[active]
         gain = cost[active] - trial_cost
         kept = _where(better, trial, now)
-        scene = Scene(**{name: _put(getattr(scene, name), active, getattr(kept, name)) for name in _FIELDS})
+        scene = Scene._trusted(**{name: _put(getattr(scene, name), active, getattr(kept, name)) for name in _FIELDS})
         base[active] = np.where(better[:, None], trial_base, base[active])
         cost[active] = np.where(better, trial_cost, cost[active])
         damping[active] = np.where(better, damping[active] / 5, damping[active] * 5)
-        small = np.max(np.abs(step[:, :4]), axis=-1) < CONVERGED_RAD
-        active = active[~(better & ((gain < CONVERGED) | small)) & (damping[active] < 1e8)]
-    return scene, cost
+        rejected[active] = np.where(better, 0, rejected[active] + 1)
+        # A long step (far from the fit, where the readings curve) or two failed ones: Broyden's Jacobian
+        # is no longer good enough; differences afresh.
+        stale = active[(better & (reachable > REFRESH)) | (rejected[active] >= 2)]
+        if stale.size:
+            jacobians[stale] = _forward_jacobian(_rows(scene, stale), base[stale], model, electronics, free)
+            rejected[stale] = 0
+        converged = (reachable < CONVERGED) | (better & ((gain < CONVERGED) | (reachable < SETTLED)))
+        active = active[~converged & (damping[active] < 1e8)]
+    return scene, cost, jacobians
 
 
 _FIELDS = ("sun", "nadir", "altitude_km", "albedo", "earth_temperature_K")
@@ -96,11 +144,11 @@ _FIELDS = ("sun", "nadir", "altitude_km", "albedo", "earth_temperature_K")
 def _where(mask, a, b):
     """Scene-wise choice between two batches of scenes."""
     pick = lambda x, y: np.where(mask.reshape(mask.shape + (1,) * (x.ndim - mask.ndim)), x, y)  # noqa: E731
-    return Scene(**{name: pick(getattr(a, name), getattr(b, name)) for name in _FIELDS})
+    return Scene._trusted(**{name: pick(getattr(a, name), getattr(b, name)) for name in _FIELDS})
 
 
 def _rows(scene, rows):
-    return Scene(**{name: getattr(scene, name)[rows] for name in _FIELDS})
+    return Scene._trusted(**{name: getattr(scene, name)[rows] for name in _FIELDS})
 
 
 def _put(values, rows, new):
@@ -127,9 +175,61 @@ def _eclipse_start(nadir, observed, sigma, model, electronics, assumed):
     return np.take_along_axis(candidates, np.argmin(costs, axis=0)[None, :, None], axis=0)[0]
 
 
+def _group_fit(start, observed, sigma, model, electronics, free, iterations, corners):
+    """Fit one group of scenes over the ``free`` unknowns; with ``corners``, inconsistent fits start again
+    with the Sun at each corner of the cube and the best fit is kept.
+
+    Returns the scenes, chi-squares, the chi-square limit and the 1-sigma uncertainties (deg) of the
+    Sun and of nadir (NaN for a direction that is not free).
+    """
+    scene, cost, jac = _fit(start, observed, sigma, model, electronics, free, iterations)
+    limit = chi2.ppf(CONSISTENCY_QUANTILE, observed.shape[-1] - len(free))
+    retry = np.flatnonzero(cost > limit) if corners else np.array([], dtype=int)
+    if retry.size:
+        best, best_cost, best_jac = _rows(scene, retry), cost[retry], jac[retry]
+        outside = angular_radius_rad(best.altitude_km)[:, None] + EDGE_MARGIN_RAD
+        for corner in CORNERS:
+            again = Scene(sun=_apart(np.broadcast_to(corner, (retry.size, 3)), best.nadir, outside), nadir=best.nadir,
+                          altitude_km=best.altitude_km, albedo=best.albedo,
+                          earth_temperature_K=best.earth_temperature_K)
+            fitted, fitted_cost, fitted_jac = _fit(again, observed[retry], sigma[retry], model, electronics, free,
+                                                   iterations)
+            better = fitted_cost < best_cost
+            best, best_cost = _where(better, fitted, best), np.where(better, fitted_cost, best_cost)
+            best_jac = np.where(better[:, None, None], fitted_jac, best_jac)
+        scene = Scene(**{name: _put(getattr(scene, name), retry, getattr(best, name)) for name in _FIELDS})
+        cost, jac = _put(cost, retry, best_cost), _put(jac, retry, best_jac)
+    # The uncertainty as the Cramér-Rao bound has it: the Jacobian and the noise at the fit.
+    cov = likelihood.fisher_covariance(jac, sigma)
+    where = {p: free.index(p) for p in free}
+
+    def sigma_deg(first, second):
+        if first not in where:
+            return np.full(cost.shape, np.nan)
+        i, j = where[first], where[second]
+        return np.degrees(np.sqrt(cov[..., i, i] + cov[..., j, j]))
+
+    return scene, cost, np.full(cost.shape, limit), sigma_deg(0, 1), sigma_deg(2, 3)
+
+
+def _apart(v, fixed, angle_rad):
+    """``v`` turned away from ``fixed`` (in their common plane) to at least ``angle_rad`` from it."""
+    cos_now = np.sum(v * fixed, axis=-1, keepdims=True)
+    across = v - cos_now * fixed
+    norm = np.linalg.norm(across, axis=-1, keepdims=True)
+    across = np.where(norm > 1e-12, across / np.where(norm > 1e-12, norm, 1.0), likelihood.tangent_basis(fixed)[..., 0, :])
+    turned = np.cos(angle_rad) * fixed + np.sin(angle_rad) * across
+    return np.where(cos_now > np.cos(angle_rad), turned, v)
+
+
 def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, earth_temperature_K=None,
                 electronics=None, iterations=8):
     """See :func:`pilsencube.estimate` (method="ml"); the assumed values are scalars here, None = unknown.
+
+    Scenes whose photodiodes show no Sun (the vector estimate finds none) start with the Sun behind the
+    Earth (:func:`_eclipse_start`) and leave the albedo as assumed (reported NaN when unknown): no reading
+    sees it then, and a free albedo would only wander. Those the fit cannot explain so are fitted again
+    with every unknown free, like the others.
 
     Returns
     -------
@@ -149,36 +249,47 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
     vector = vector_estimate(readings, model, **assumed)
     nadir0 = np.nan_to_num(vector.earth_vector, nan=-1.0)  # no direction from the TPS: start anywhere
     sun0 = np.where(np.isfinite(vector.sun_vector), vector.sun_vector, nadir0)
+    # Where the photodiodes see the Sun, the start must not hide it behind the Earth: a fit cannot leave
+    # an eclipse (no reading moves with the Sun there). Nadir is turned away to just outside the limb.
+    outside = angular_radius_rad(altitude_km) + EDGE_MARGIN_RAD
+    nadir0 = np.where(np.isfinite(vector.sun_vector[:, :1]), _apart(nadir0, sun0, outside), nadir0)
+    n = observed.shape[0]
+    fit = {"sun": sun0, "nadir": nadir0, "albedo": np.full(n, float(start_albedo)),
+           "earth_temperature_K": np.full(n, float(start_temperature)), "cost": np.zeros(n), "limit": np.zeros(n),
+           "sun_sigma": np.full(n, np.nan), "earth_sigma": np.full(n, np.nan)}
+
+    def run(rows, free_here, corners):
+        start = Scene(sun=fit["sun"][rows], nadir=fit["nadir"][rows], **assumed)
+        scene, *rest = _group_fit(start, observed[rows], sigma[rows], model, electronics, free_here, iterations, corners)
+        for name in ("sun", "nadir", "albedo", "earth_temperature_K"):
+            fit[name][rows] = getattr(scene, name)
+        for name, value in zip(("cost", "limit", "sun_sigma", "earth_sigma"), rest):
+            fit[name][rows] = value
+
     dark = np.flatnonzero(~np.isfinite(vector.sun_vector[:, 0]))
+    unseen_albedo = np.zeros(n, dtype=bool)
     if dark.size:
-        sun0[dark] = _eclipse_start(nadir0[dark], observed[dark], sigma[dark], model, electronics, assumed)
-    scene, cost = _fit(Scene(sun=sun0, nadir=nadir0, **assumed), observed, sigma, model, electronics, free, iterations)
-    limit = chi2.ppf(CONSISTENCY_QUANTILE, observed.shape[-1] - len(free))
-    # Global start on demand: scenes the fit does not explain start again with the Sun at each corner.
-    retry = np.flatnonzero(cost > limit)
-    if retry.size:
-        best, best_cost = _rows(scene, retry), cost[retry]
-        for corner in CORNERS:
-            start = Scene(sun=np.broadcast_to(corner, (retry.size, 3)), nadir=best.nadir, altitude_km=best.altitude_km,
-                          albedo=best.albedo, earth_temperature_K=best.earth_temperature_K)
-            fitted, fitted_cost = _fit(start, observed[retry], sigma[retry], model, electronics, free, iterations)
-            better = fitted_cost < best_cost
-            best, best_cost = _where(better, fitted, best), np.where(better, fitted_cost, best_cost)
-        scene = Scene(**{name: _put(getattr(scene, name), retry, getattr(best, name)) for name in _FIELDS})
-        cost = _put(cost, retry, best_cost)
-    # The uncertainty as the Cramér-Rao bound has it: the readback's Jacobian and noise at the fit.
-    readback_sigma = sigma if electronics is None else likelihood.stacked(electronics.reading_sigma(readings))
-    cov = likelihood.fisher_covariance(likelihood.jacobian(scene, model, electronics, free), readback_sigma)
-    sun_sigma = np.degrees(np.sqrt(cov[..., 0, 0] + cov[..., 1, 1]))
-    earth_sigma = np.degrees(np.sqrt(cov[..., 2, 2] + cov[..., 3, 3]))
-    consistent = cost <= limit
+        fit["sun"][dark] = _eclipse_start(nadir0[dark], observed[dark], sigma[dark], model, electronics, assumed)
+        run(dark, [p for p in free if p != 4], corners=False)
+        explained = fit["cost"][dark] <= fit["limit"][dark]
+        unseen_albedo[dark[explained]] = albedo is None
+        dark = dark[explained]
+    others = np.setdiff1d(np.arange(n), dark)
+    if others.size:
+        run(others, free, corners=True)
+    scene = Scene(sun=fit["sun"], nadir=fit["nadir"], altitude_km=altitude_km, albedo=fit["albedo"],
+                  earth_temperature_K=fit["earth_temperature_K"])
+    cost = fit["cost"]
+    consistent = cost <= fit["limit"]
     blind = tps_without_contrast(readings.tps_C) | ~consistent
     dark = blind | scene.eclipsed | (np.max(readings.bpw_A, axis=-1) <= 0)
     sun_az, sun_el = (np.where(dark, np.nan, a) for a in vector_to_azel(scene.sun))
     earth_az, earth_el = (np.where(blind, np.nan, a) for a in vector_to_azel(scene.nadir))
     out = {"sun_az": sun_az, "sun_el": sun_el, "earth_az": earth_az, "earth_el": earth_el, "consistent": consistent,
-           "sun_sigma_deg": np.where(dark, np.nan, sun_sigma), "earth_sigma_deg": np.where(blind, np.nan, earth_sigma),
-           "albedo": np.where(consistent, scene.albedo, np.nan),
+           "sun_sigma_deg": np.where(dark, np.nan, fit["sun_sigma"]),
+           "earth_sigma_deg": np.where(blind, np.nan, fit["earth_sigma"]),
+           "albedo": np.where(consistent & ~unseen_albedo, scene.albedo, np.nan),
            "earth_temperature_K": np.where(consistent, scene.earth_temperature_K, np.nan)}
     out = {name: value.reshape(shape) for name, value in out.items()}
-    return Estimate(**out, per_detector={"chi2": cost.reshape(shape), "chi2_limit": np.full(shape, limit)}, method="ml")
+    return Estimate(**out, per_detector={"chi2": cost.reshape(shape), "chi2_limit": fit["limit"].reshape(shape)},
+                    method="ml")

@@ -8,6 +8,7 @@ from pilsencube import detectors as det
 from pilsencube import electronics as el
 from pilsencube import evaluate
 from pilsencube.electronics import ADC, THESIS_ELECTRONICS as T, Preamp
+from conftest import random_unit_vectors
 
 
 def test_thesis_preamp_gains_and_bandwidths():
@@ -205,3 +206,16 @@ def test_mean_reading_is_what_read_gives_on_average(rng):
     # A dark channel converts the same offset every time: its reading is that code's, not zero.
     assert dark.any() and np.all(mean.bpw_A[dark] != 0)
     np.testing.assert_allclose(np.mean([d.bpw_A for d in draws], axis=0)[dark], mean.bpw_A[dark], rtol=1e-9)
+
+
+def test_mean_readback_is_mean_reading_at_the_inputs(rng):
+    scene = pc.Scene(sun=random_unit_vectors(rng, 200), nadir=random_unit_vectors(rng, 200))
+    ideal = pc.simulate(scene)
+    for e in (el.electronics_for(ideal), el.THESIS_ELECTRONICS):
+        epd, bpw, tps_v = e.mean_readback(ideal.epd_A, ideal.bpw_A, det.tps_output_for_temperature_V(ideal.tps_C))
+        mean = e.mean_reading(ideal)
+        np.testing.assert_allclose(epd, mean.epd_A, rtol=1e-12)
+        np.testing.assert_allclose(bpw, mean.bpw_A, rtol=1e-12)
+        np.testing.assert_allclose(det.tps_apparent_temperature_C(tps_v), mean.tps_C, atol=1e-9)
+        low, high = det.tps_output_range_V()
+        assert np.all((tps_v >= low) & (tps_v <= high))

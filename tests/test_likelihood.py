@@ -75,3 +75,16 @@ def test_crlb_behaves(rng):
     assert np.median(evaluate.crlb(scene, electronics=single).earth_deg) > np.median(unknown.earth_deg)
     with pytest.raises(ValueError, match="scene"):
         evaluate.crlb("not a scene")
+
+
+@pytest.mark.parametrize("model", ["physical", "thesis"])
+def test_predicted_measured_skips_the_round_trips_and_changes_nothing(model, rng):
+    scene = pc.Scene(sun=random_unit_vectors(rng, 300), nadir=random_unit_vectors(rng, 300))
+    electronics = electronics_for(pc.simulate(scene))
+    for circuit in (electronics, None):
+        slow = likelihood.measured(likelihood.predicted(scene, model, circuit), circuit)
+        fast = likelihood.predicted_measured(scene, model, circuit)
+        np.testing.assert_allclose(fast, slow, rtol=1e-12, atol=1e-24)
+    # The thermopile in volts behind a circuit, in deg C without one.
+    assert np.all(np.abs(likelihood.predicted_measured(scene, model, electronics)[..., 12:]) < 1.0)
+    assert np.any(likelihood.predicted_measured(scene, model)[..., 12:] < -50.0)

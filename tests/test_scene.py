@@ -200,6 +200,23 @@ def test_earth_and_total_is_simulate_without_and_with_the_sun(model, rng):
         scene.earth_and_total(s, "sphere")
 
 
+@pytest.mark.parametrize("model", MODELS)
+def test_detector_signals_are_the_readings_before_the_temperature_curve(model, rng):
+    from pilsencube import scene
+
+    n = scene.BLOCK + 3
+    s = pc.Scene(sun=random_unit_vectors(rng, n), nadir=random_unit_vectors(rng, n))
+    signals = scene.detector_signals(s, model)
+    r = pc.simulate(s, model)
+    assert signals.shape == (n, 18)
+    np.testing.assert_allclose(signals[:, :6], r.epd_A, rtol=1e-12, atol=1e-30)
+    np.testing.assert_allclose(signals[:, 6:12], r.bpw_A, rtol=1e-12, atol=1e-30)
+    # Compared as voltages: below ~50 K the curve is flat and temperatures do not survive a round trip.
+    np.testing.assert_allclose(signals[:, 12:], det.tps_output_for_temperature_V(r.tps_C), rtol=1e-9, atol=1e-15)
+    with pytest.raises(ValueError, match="model"):
+        scene.detector_signals(s, "flat")
+
+
 def test_fewer_cap_nodes_are_coarser_but_close(rng):
     s = pc.Scene(sun=random_unit_vectors(rng, 400), nadir=random_unit_vectors(rng, 400))
     fine = pc.simulate(s, sun_direct=False)

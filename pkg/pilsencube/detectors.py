@@ -377,6 +377,12 @@ def tps_output_for_temperature_V(temperature_C, sensor_temperature_K=298.15):
     return tps_output_V(tps_band_radiance(t), sensor_temperature_K)
 
 
+def tps_output_range_V(sensor_temperature_K=298.15):
+    """Outputs of the calibrated curve at its ends, 1 K and 2000 K: what an apparent temperature can mean, V."""
+    ends = np.array([_TPS_TEMPERATURE_K[0], _TPS_TEMPERATURE_K[-1]]) - ZERO_CELSIUS_K
+    return tuple(float(v) for v in tps_output_for_temperature_V(ends, sensor_temperature_K))
+
+
 def tps_apparent_temperature_C(output_V, sensor_temperature_K=298.15):
     """Invert the calibrated output curve: the full-field blackbody temperature giving ``output_V``, deg C.
 

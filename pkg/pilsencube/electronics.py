@@ -282,11 +282,24 @@ class Electronics:
         A dark photodiode (no current) is the exception: it always converts the same offset, so its
         reading is that offset's expected code, quantisation included.
         """
-        out = {}
-        for key, field_name in (("epd", "epd_A"), ("bpw", "bpw_A"), ("tps", "tps_C")):
+        epd, bpw, tps = self.mean_readback(readings.epd_A, readings.bpw_A, det.tps_output_for_temperature_V(readings.tps_C))
+        return Readings(epd_A=epd, bpw_A=bpw, tps_C=self._readback("tps", tps), model=readings.model)
+
+    def mean_readback(self, epd_A, bpw_A, tps_V):
+        """:meth:`mean_reading` from and to the channels' inputs: photocurrents (A) and thermopile output (V).
+
+        The thermopile's output stays a voltage, within the calibrated curve's 1-2000 K (as a
+        temperature reading and back would leave it), so no curve is inverted: the units maximum
+        likelihood compares readings in (:func:`pilsencube.likelihood.measured`).
+
+        Returns
+        -------
+        epd_A, bpw_A, tps_V : ndarray
+        """
+        low, high = det.tps_output_range_V()
+        out = []
+        for key, signal in (("epd", epd_A), ("bpw", bpw_A), ("tps", np.clip(tps_V, low, high))):
             channel = self.channel(key)
-            value = getattr(readings, field_name)
-            signal = det.tps_output_for_temperature_V(value) if key == "tps" else value
             v_adc = np.clip(channel.adc_voltage_V(signal, self.temperature_K), 0.0, self.adc.reference_V)
             if key != "tps":
                 dark_v = channel.adc_voltage_V(0.0, self.temperature_K)
@@ -294,8 +307,9 @@ class Electronics:
                 sigma = np.hypot(sigma, self.adc.lsb_V / 2) if self.dither else sigma
                 dark = code_to_adc_voltage_V(expected_code(dark_v, sigma, self.adc), self.adc)
                 v_adc = np.where(signal == 0, dark, v_adc)
-            out[field_name] = self._readback(key, (v_adc - channel.preamp.offset_V) / channel.preamp.gain)
-        return Readings(**out, model=readings.model)
+            v_in = (v_adc - channel.preamp.offset_V) / channel.preamp.gain
+            out.append(np.clip(v_in, low, high) if key == "tps" else v_in / channel.load_ohm)
+        return tuple(out)
 
     def reading_sigma(self, readings):
         """Rms noise of each reading :meth:`read` returns (averaged, ADC quantisation included), A and deg C.

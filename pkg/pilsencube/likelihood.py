@@ -12,7 +12,7 @@ import numpy as np
 
 from . import detectors as det
 from .earth import CAP_NODES
-from .scene import READING_FIELDS, Readings, Scene, simulate
+from .scene import READING_FIELDS, Readings, Scene, detector_signals, simulate
 
 #: The unknowns, in order: the Sun's direction (2 tangent angles, rad), nadir's (2), albedo, Earth temperature (K).
 PARAMETERS = ("sun_1", "sun_2", "nadir_1", "nadir_2", "albedo", "earth_temperature_K")
@@ -87,6 +87,19 @@ def predicted(scene, model, electronics=None, cap_nodes=CAP_NODES):
     """
     ideal = simulate(scene, model=model, cap_nodes=cap_nodes)
     return stacked(ideal if electronics is None else electronics.mean_reading(ideal))
+
+
+def predicted_measured(scene, model, electronics=None):
+    """``measured(predicted(scene, model, electronics), electronics)``, (..., 18), without the round trips.
+
+    Behind a circuit the thermopile's output voltage goes straight through the readback
+    (:meth:`~pilsencube.electronics.Electronics.mean_readback`): no apparent temperature is computed
+    and turned back into a voltage.
+    """
+    if electronics is None:
+        return predicted(scene, model)
+    signals = detector_signals(scene, model)
+    return np.concatenate(electronics.mean_readback(signals[..., :6], signals[..., 6:12], signals[..., 12:]), axis=-1)
 
 
 def displaced(scene, offsets, free):

@@ -230,6 +230,35 @@ def earth_and_total(scene, model="physical", cap_nodes=CAP_NODES):
     return _blocked(scene, lambda block: _simulate_physical(block, ("earth", "total"), cap_nodes))
 
 
+def detector_signals(scene, model="physical", cap_nodes=CAP_NODES):
+    """What the 18 detectors put out, before any electronics: photocurrents (A) and thermopile output (V).
+
+    ``simulate``'s ideal readings with the thermopile left as its output voltage
+    (:func:`pilsencube.detectors.tps_output_V`) instead of an apparent temperature: for an electronics
+    model that starts from the signal (:meth:`pilsencube.electronics.Electronics.mean_readback`), with
+    no temperature curve inverted and read back. The thesis model's TPS temperatures (script D.4, D.3's
+    Sun) go through :func:`pilsencube.detectors.tps_output_for_temperature_V`, clipped to its 1-2000 K.
+
+    Returns
+    -------
+    ndarray, shape ``scene.shape + (18,)``
+        EPD 1-6 (A), BPW 1-6 (A), TPS 1-6 (V).
+    """
+    if not isinstance(scene, Scene):
+        raise ValueError(f"scene must be a pilsencube.Scene, got {type(scene).__name__}")
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    if model == "thesis":
+        r = _simulate_thesis(scene)
+        return np.concatenate([r.epd_A, r.bpw_A, det.tps_output_for_temperature_V(r.tps_C)], axis=-1)
+
+    def stacked(block):
+        ((epd, bpw, radiance),) = _physical_outputs(block, ("total",), cap_nodes)
+        return (np.concatenate([epd, bpw, det.tps_output_V(radiance)], axis=-1),)
+
+    return _blocked(scene, stacked)[0]
+
+
 def face_sweep(angle_deg, source="sun", model="physical", altitude_km=DEFAULT_ALTITUDE_KM, albedo=EARTH_ALBEDO,
                earth_temperature_K=EARTH_TEMPERATURE_K):
     """The readings as one source moves away from face 1's normal: Table C.1's geometry, one call.
@@ -277,15 +306,21 @@ def _slice(flat, start):
     return Scene._trusted(**{f.name: getattr(flat, f.name)[start:start + BLOCK] for f in fields(flat)})
 
 
-def _blocked(scene, readings_of):
-    """``readings_of`` (a Scene -> tuple of Readings) applied block by block: bounded memory, same result."""
+def _blocked(scene, compute):
+    """``compute`` (a Scene -> tuple of Readings or arrays) applied block by block: bounded memory, same result."""
     if int(np.prod(scene.shape)) <= BLOCK:
-        return readings_of(scene)
+        return compute(scene)
     flat = Scene._trusted(**{f.name: getattr(scene, f.name).reshape((-1,) + getattr(scene, f.name).shape[len(scene.shape):])
                              for f in fields(scene)})
-    parts = [readings_of(_slice(flat, start)) for start in range(0, flat.shape[0], BLOCK)]
-    return tuple(Readings(**{name: np.concatenate([getattr(p[k], name) for p in parts]).reshape(scene.shape + (6,))
-                             for name in READING_FIELDS}, model="physical") for k in range(len(parts[0])))
+    parts = [compute(_slice(flat, start)) for start in range(0, flat.shape[0], BLOCK)]
+    return tuple(_joined([p[k] for p in parts], scene.shape) for k in range(len(parts[0])))
+
+
+def _joined(pieces, shape):
+    if isinstance(pieces[0], Readings):
+        return Readings(**{name: _joined([getattr(p, name) for p in pieces], shape) for name in READING_FIELDS},
+                        model=pieces[0].model)
+    return np.concatenate(pieces).reshape(shape + pieces[0].shape[1:])
 
 
 def _simulate_thesis(scene, sun_direct=True):
@@ -320,6 +355,12 @@ def _response_table():
 
 def _simulate_physical(scene, parts=("total",), cap_nodes=CAP_NODES):
     """Physical readings for each of ``parts``: "earth" (no direct Sun) or "total", one cap quadrature."""
+    return tuple(Readings(epd_A=epd, bpw_A=bpw, tps_C=det.tps_apparent_temperature_C(det.tps_output_V(radiance)),
+                          model="physical") for epd, bpw, radiance in _physical_outputs(scene, parts, cap_nodes))
+
+
+def _physical_outputs(scene, parts, cap_nodes):
+    """(EPD A, BPW A, TPS weighted band radiance W m^-2 sr^-1) for each of ``parts``, one cap quadrature."""
     sun_band = _solar_band_responses()
     sunlit = ~scene.eclipsed[..., None]
     cos_sun = scene.sun @ FACE_NORMALS.T
@@ -336,11 +377,9 @@ def _simulate_physical(scene, parts=("total",), cap_nodes=CAP_NODES):
     out = []
     for part in parts:
         if part == "earth":
-            currents, radiance = earth, earth_radiance
-        else:
-            currents = {key: earth[key] + d.area_m2 * sun_band[key] * sunlit * d.angular_response(cos_sun)
-                        for key, d in (("epd", det.EPD365), ("bpw", det.BPW21))}
-            radiance = earth_radiance + sun_band["tps"] * sunlit * det.TPS230.angular_response(cos_sun) / omega
-        tps = det.tps_apparent_temperature_C(det.tps_output_V(radiance))
-        out.append(Readings(epd_A=currents["epd"], bpw_A=currents["bpw"], tps_C=tps, model="physical"))
-    return tuple(out)
+            out.append((earth["epd"], earth["bpw"], earth_radiance))
+            continue
+        currents = [earth[key] + d.area_m2 * sun_band[key] * sunlit * d.angular_response(cos_sun)
+                    for key, d in (("epd", det.EPD365), ("bpw", det.BPW21))]
+        out.append((*currents, earth_radiance + sun_band["tps"] * sunlit * det.TPS230.angular_response(cos_sun) / omega))
+    return out

@@ -20,7 +20,7 @@ METHODS = ("thesis", "onboard", "vector", "least_squares", "ml")
 _ESTIMATORS = {"thesis": thesis_estimate, "onboard": onboard_estimate, "vector": vector_estimate,
                "least_squares": least_squares_estimate, "ml": ml_estimate}
 #: Scenes per call where a method's working memory grows with the batch (bounds memory, not a loop over samples).
-BLOCKS = {"least_squares": 256, "ml": 512}
+BLOCKS = {"least_squares": 256, "ml": 4096}
 #: Stands for "unknown" (None) among the assumed values while they are grouped.
 _UNKNOWN = -1.0
 #: Assumed altitudes are rounded to this, km, so that an orbit's slowly varying altitude makes a few groups

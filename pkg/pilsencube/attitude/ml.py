@@ -34,13 +34,15 @@ CONSISTENCY_QUANTILE = 0.999
 #: itself scatters by ~5.
 CONVERGED = 1e-2
 SETTLED = 1.0
-#: An accepted step predicted to gain more than this chi-square came from far away: the Jacobian is
-#: differenced afresh at the new point rather than updated.
-REFRESH = 100.0
+#: An accepted step that gained less than this fraction of what the quadratic model foretold: the
+#: Jacobian is differenced afresh at the new point rather than updated.
+REFRESH = 0.5
 #: Relative noise of ideal readings (no electronics given), and its floor: 1e-4 of the normal-incidence Sun.
 IDEAL_RELATIVE_NOISE = 1e-3
 #: How far outside the Earth's limb a start puts a Sun the photodiodes see, rad (0.2 deg).
 EDGE_MARGIN_RAD = np.radians(0.2)
+#: Of the eight corner starts of a retry, how many (those whose start explains the readings best) are fitted.
+RETRY_STARTS = 2
 CORNERS = np.array([[x, y, z] for x in (1, -1) for y in (1, -1) for z in (1, -1)], dtype=float) / np.sqrt(3)
 
 
@@ -53,7 +55,7 @@ def _sigma(readings, electronics, curves):
 
 
 def _predicted(scene, model, electronics):
-    return likelihood.measured(likelihood.predicted(scene, model, electronics), electronics)
+    return likelihood.predicted_measured(scene, model, electronics)
 
 
 def _forward_jacobian(scene, base, model, electronics, free):
@@ -74,8 +76,9 @@ def _fit(scene, observed, sigma, model, electronics, free, iterations):
     """Levenberg-Marquardt over the ``free`` unknowns of a flat batch of scenes.
 
     The Jacobian is computed by forward differences at the start, then kept up to date by Broyden's
-    rank-one update from each trial step's readings (accepted or not): near the fit an iteration costs
-    one forward-model call. After a long step (``REFRESH``) or two failed ones it is differenced again. A scene leaves the loop once converged (``CONVERGED``, ``SETTLED``): later
+    rank-one update from each trial step's readings (accepted or not): an iteration costs one
+    forward-model call. Where a step gained much less than foretold (``REFRESH``), or two failed, it is
+    differenced again. A scene leaves the loop once converged (``CONVERGED``, ``SETTLED``): later
     iterations work on the scenes still moving only. Returns the fitted scenes, their chi-squares and
     each scene's last Jacobian (n, 18, len(free)).
     """
@@ -95,10 +98,13 @@ def _fit(scene, observed, sigma, model, electronics, free, iterations):
         weighted = jac / sig[..., None]
         jtj = np.swapaxes(weighted, -1, -2) @ weighted
         grad = np.swapaxes(weighted, -1, -2) @ ((obs - base[active]) / sig)[..., None]
-        # Marquardt's scaling, with a floor relative to the largest curvature: an unknown the readings
-        # barely see takes small steps, not huge ones from round-off.
+        # Marquardt's scaling. An unknown the readings hardly see (the Sun deep in eclipse) does not move:
+        # its steps would come from round-off and throw the fit out of the shadow.
         diagonal = np.diagonal(jtj, axis1=-2, axis2=-1)
         floor = 1e-9 * np.max(diagonal, axis=-1, keepdims=True) + 1e-300
+        blind = diagonal < floor
+        jtj = np.where(blind[:, :, None] | blind[:, None, :], 0.0, jtj) + blind[:, :, None] * eye
+        grad = np.where(blind[..., None], 0.0, grad)
         lhs = jtj + damping[active, None, None] * np.maximum(diagonal, floor)[..., None] * eye
         with np.errstate(invalid="ignore"):
             step = np.linalg.solve(lhs, grad)[..., 0]
@@ -127,9 +133,12 @@ def _fit(scene, observed, sigma, model, electronics, free, iterations):
         cost[active] = np.where(better, trial_cost, cost[active])
         damping[active] = np.where(better, damping[active] / 5, damping[active] * 5)
         rejected[active] = np.where(better, 0, rejected[active] + 1)
-        # A long step (far from the fit, where the readings curve) or two failed ones: Broyden's Jacobian
-        # is no longer good enough; differences afresh.
-        stale = active[(better & (reachable > REFRESH)) | (rejected[active] >= 2)]
+        # Where the quadratic model foretold the gain badly, or two steps failed, Broyden's Jacobian is not
+        # good enough: differences afresh.
+        foretold = 2 * np.sum(grad[..., 0] * step, axis=-1) - np.einsum("ni,nij,nj->n", step, jtj, step)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            poor = better & ~(gain > REFRESH * foretold)
+        stale = active[poor | (rejected[active] >= 2)]
         if stale.size:
             jacobians[stale] = _forward_jacobian(_rows(scene, stale), base[stale], model, electronics, free)
             rejected[stale] = 0
@@ -175,31 +184,44 @@ def _eclipse_start(nadir, observed, sigma, model, electronics, assumed):
     return np.take_along_axis(candidates, np.argmin(costs, axis=0)[None, :, None], axis=0)[0]
 
 
-def _group_fit(start, observed, sigma, model, electronics, free, iterations, corners):
+def _group_fit(start, observed, sigma, model, electronics, free, iterations, corners, uncertain=None):
     """Fit one group of scenes over the ``free`` unknowns; with ``corners``, inconsistent fits start again
     with the Sun at each corner of the cube and the best fit is kept.
 
     Returns the scenes, chi-squares, the chi-square limit and the 1-sigma uncertainties (deg) of the
-    Sun and of nadir (NaN for a direction that is not free).
+    Sun and of nadir (NaN for a direction that is not free). ``uncertain``: the unknowns the
+    uncertainty is computed over, when more than the fitted ones (held ones that the readings may still
+    see, e.g. the Sun in eclipse near the limb: its position in the shadow is not known).
     """
     scene, cost, jac = _fit(start, observed, sigma, model, electronics, free, iterations)
     limit = chi2.ppf(CONSISTENCY_QUANTILE, observed.shape[-1] - len(free))
     retry = np.flatnonzero(cost > limit) if corners else np.array([], dtype=int)
     if retry.size:
-        best, best_cost, best_jac = _rows(scene, retry), cost[retry], jac[retry]
-        outside = angular_radius_rad(best.altitude_km)[:, None] + EDGE_MARGIN_RAD
-        for corner in CORNERS:
-            again = Scene(sun=_apart(np.broadcast_to(corner, (retry.size, 3)), best.nadir, outside), nadir=best.nadir,
-                          altitude_km=best.altitude_km, albedo=best.albedo,
-                          earth_temperature_K=best.earth_temperature_K)
-            fitted, fitted_cost, fitted_jac = _fit(again, observed[retry], sigma[retry], model, electronics, free,
-                                                   iterations)
-            better = fitted_cost < best_cost
-            best, best_cost = _where(better, fitted, best), np.where(better, fitted_cost, best_cost)
-            best_jac = np.where(better[:, None, None], fitted_jac, best_jac)
-        scene = Scene(**{name: _put(getattr(scene, name), retry, getattr(best, name)) for name in _FIELDS})
-        cost, jac = _put(cost, retry, best_cost), _put(jac, retry, best_jac)
+        # The Sun at each corner of the cube (outside the Earth's disk), the RETRY_STARTS of them that
+        # explain the readings best fitted, all in one batch (start-major), and the best fit of each scene.
+        best = _rows(scene, retry)
+        count = len(CORNERS)
+        tiled = Scene._trusted(**{name: np.concatenate([getattr(best, name)] * count) for name in _FIELDS})
+        rho = angular_radius_rad(tiled.altitude_km)[:, None] + EDGE_MARGIN_RAD
+        starts = Scene._trusted(**{**{name: getattr(tiled, name) for name in _FIELDS},
+                                   "sun": _apart(np.repeat(CORNERS, retry.size, axis=0), tiled.nadir, rho)})
+        start_cost = np.sum(((np.tile(observed[retry], (count, 1)) - _predicted(starts, model, electronics))
+                             / np.tile(sigma[retry], (count, 1))) ** 2, axis=-1).reshape(count, retry.size)
+        chosen = np.argsort(start_cost, axis=0, kind="stable")[:RETRY_STARTS]  # (RETRY_STARTS, m) corners
+        flat = (chosen * retry.size + np.arange(retry.size)).ravel()
+        fitted, fitted_cost, fitted_jac = _fit(_rows(starts, flat), np.tile(observed[retry], (RETRY_STARTS, 1)),
+                                               np.tile(sigma[retry], (RETRY_STARTS, 1)), model, electronics, free,
+                                               iterations)
+        choice = np.argmin(np.concatenate([cost[retry][None], fitted_cost.reshape(RETRY_STARTS, retry.size)]), axis=0)
+        improved = choice > 0
+        pick = (choice - 1) * retry.size + np.arange(retry.size)
+        rows, picked = retry[improved], pick[improved]
+        scene = Scene._trusted(**{name: _put(getattr(scene, name), rows, getattr(fitted, name)[picked]) for name in _FIELDS})
+        cost, jac = _put(cost, rows, fitted_cost[picked]), _put(jac, rows, fitted_jac[picked])
     # The uncertainty as the Cramér-Rao bound has it: the Jacobian and the noise at the fit.
+    if uncertain is not None:
+        free = uncertain
+        jac = _forward_jacobian(scene, _predicted(scene, model, electronics), model, electronics, free)
     cov = likelihood.fisher_covariance(jac, sigma)
     where = {p: free.index(p) for p in free}
 
@@ -226,10 +248,12 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
                 electronics=None, iterations=8):
     """See :func:`pilsencube.estimate` (method="ml"); the assumed values are scalars here, None = unknown.
 
-    Scenes whose photodiodes show no Sun (the vector estimate finds none) start with the Sun behind the
-    Earth (:func:`_eclipse_start`) and leave the albedo as assumed (reported NaN when unknown): no reading
-    sees it then, and a free albedo would only wander. Those the fit cannot explain so are fitted again
-    with every unknown free, like the others.
+    Scenes whose photodiodes show no Sun (the vector estimate finds none) are fitted for nadir and the
+    Earth's temperature, the Sun held behind the Earth where it best explains the readings
+    (:func:`_eclipse_start`) and the albedo left as assumed (reported NaN when unknown): no reading sees it
+    then. A Sun free in the shadow only slows the fit (its steps cross the limb); its unknown position
+    enters their uncertainty instead. Those the fit cannot explain so are fitted again with every unknown
+    free, like the others.
 
     Returns
     -------
@@ -258,9 +282,11 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
            "earth_temperature_K": np.full(n, float(start_temperature)), "cost": np.zeros(n), "limit": np.zeros(n),
            "sun_sigma": np.full(n, np.nan), "earth_sigma": np.full(n, np.nan)}
 
-    def run(rows, free_here, corners):
-        start = Scene(sun=fit["sun"][rows], nadir=fit["nadir"][rows], **assumed)
-        scene, *rest = _group_fit(start, observed[rows], sigma[rows], model, electronics, free_here, iterations, corners)
+    def run(rows, free_here, corners, uncertain=None):
+        start = Scene(sun=fit["sun"][rows], nadir=fit["nadir"][rows], altitude_km=altitude_km,
+                      albedo=fit["albedo"][rows], earth_temperature_K=fit["earth_temperature_K"][rows])
+        scene, *rest = _group_fit(start, observed[rows], sigma[rows], model, electronics, free_here, iterations, corners,
+                                  uncertain)
         for name in ("sun", "nadir", "albedo", "earth_temperature_K"):
             fit[name][rows] = getattr(scene, name)
         for name, value in zip(("cost", "limit", "sun_sigma", "earth_sigma"), rest):
@@ -270,7 +296,7 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
     unseen_albedo = np.zeros(n, dtype=bool)
     if dark.size:
         fit["sun"][dark] = _eclipse_start(nadir0[dark], observed[dark], sigma[dark], model, electronics, assumed)
-        run(dark, [p for p in free if p != 4], corners=False)
+        run(dark, [p for p in free if p not in (0, 1, 4)], corners=False, uncertain=[p for p in free if p != 4])
         explained = fit["cost"][dark] <= fit["limit"][dark]
         unseen_albedo[dark[explained]] = albedo is None
         dark = dark[explained]

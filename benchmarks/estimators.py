@@ -3,7 +3,7 @@
 The scenes of issue 13's targets: uniform Sun and nadir directions, 600 km (told), albedo uniform in
 [0.21, 0.39] and Earth temperature uniform in [268, 308] K (fitted by "ml"; the others are told the
 nominal 0.30 and 288 K). Cost: each estimator's per-scene time over the physical forward model's, both
-batched, in the same run (pilsencube.evaluate.estimator_table).
+batched, in the same run, each the fastest of three (pilsencube.evaluate.estimator_table).
 
 Run: .venv/bin/python benchmarks/estimators.py [N]   (default N = 2000; prints a table, then JSON)
 """
@@ -27,7 +27,7 @@ def main(n=2000, seed=13):
     print(f"{'circuit':9s} {'method':14s} {'Sun med/p95/max (deg)':>26s} {'und':>6s} "
           f"{'Earth med/p95 (deg)':>20s} {'und':>6s} {'eff S/E':>11s} {'cost x':>8s}")
     for circuit, electronics in circuits.items():
-        rows = evaluate.estimator_table(scene, electronics, rng=np.random.default_rng(seed + 1))
+        rows = evaluate.estimator_table(scene, electronics, rng=np.random.default_rng(seed + 1), repeats=3)
         out[circuit] = rows
         for r in rows:
             s, e = r["sun"], r["earth"]

@@ -377,6 +377,7 @@ def tps_output_for_temperature_V(temperature_C, sensor_temperature_K=298.15):
     return tps_output_V(tps_band_radiance(t), sensor_temperature_K)
 
 
+@lru_cache(maxsize=8)
 def tps_output_range_V(sensor_temperature_K=298.15):
     """Outputs of the calibrated curve at its ends, 1 K and 2000 K: what an apparent temperature can mean, V."""
     ends = np.array([_TPS_TEMPERATURE_K[0], _TPS_TEMPERATURE_K[-1]]) - ZERO_CELSIUS_K

@@ -8,7 +8,8 @@ builds the alternative chapter 3 proposes. ``simulate(..., noise=electronics, rn
 to turn ideal readings into what the ADC delivers.
 """
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cached_property, lru_cache
+from types import MappingProxyType
 
 import numpy as np
 from scipy.special import ndtr, wrightomega
@@ -302,14 +303,22 @@ class Electronics:
             channel = self.channel(key)
             v_adc = np.clip(channel.adc_voltage_V(signal, self.temperature_K), 0.0, self.adc.reference_V)
             if key != "tps":
-                dark_v = channel.adc_voltage_V(0.0, self.temperature_K)
-                sigma = channel.preamp.gain * self.noise_terms(key, 0.0)["analog"]
-                sigma = np.hypot(sigma, self.adc.lsb_V / 2) if self.dither else sigma
-                dark = code_to_adc_voltage_V(expected_code(dark_v, sigma, self.adc), self.adc)
-                v_adc = np.where(signal == 0, dark, v_adc)
+                v_adc = np.where(signal == 0, self._dark_adc_V[key], v_adc)
             v_in = (v_adc - channel.preamp.offset_V) / channel.preamp.gain
             out.append(np.clip(v_in, low, high) if key == "tps" else v_in / channel.load_ohm)
         return tuple(out)
+
+    @cached_property
+    def _dark_adc_V(self):
+        """Each photodiode channel's expected ADC voltage with no current (its offset's expected code), V."""
+        out = {}
+        for key in ("epd", "bpw"):
+            channel = self.channel(key)
+            sigma = channel.preamp.gain * self.noise_terms(key, 0.0)["analog"]
+            sigma = np.hypot(sigma, self.adc.lsb_V / 2) if self.dither else sigma
+            out[key] = float(code_to_adc_voltage_V(expected_code(channel.adc_voltage_V(0.0, self.temperature_K), sigma,
+                                                                  self.adc), self.adc))
+        return MappingProxyType(out)
 
     def reading_sigma(self, readings):
         """Rms noise of each reading :meth:`read` returns (averaged, ADC quantisation included), A and deg C.

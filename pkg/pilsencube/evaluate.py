@@ -231,8 +231,18 @@ def crlb(scene, model="physical", electronics=None, albedo=None, earth_temperatu
                  parameters=tuple(likelihood.PARAMETERS[k] for k in free))
 
 
+def _fastest(run, repeats):
+    """``run()``'s result and its fastest time over ``repeats`` calls, s."""
+    best = np.inf
+    for _ in range(int(repeats)):
+        begin = time.perf_counter()
+        result = run()
+        best = min(best, time.perf_counter() - begin)
+    return result, best
+
+
 def estimator_table(scene, electronics, methods=("thesis", "onboard", "vector", "least_squares", "ml"), *,
-                    model="physical", rng=None, told=None):
+                    model="physical", rng=None, told=None, repeats=1):
     """Every estimator on the same noisy readings of ``scene``, against the Cramér-Rao bound, with its cost.
 
     Parameters
@@ -249,6 +259,9 @@ def estimator_table(scene, electronics, methods=("thesis", "onboard", "vector", 
     told : dict, optional
         What the estimators other than ``"ml"`` are told (default: the nominal 600 km of the scene,
         albedo 0.30, 288 K); ``"ml"`` is told the altitude and fits albedo and Earth temperature.
+    repeats : int
+        Each estimator is timed as the fastest of this many runs, the forward model of at least three
+        (a shared machine's hiccups only ever add time).
 
     Returns
     -------
@@ -262,9 +275,8 @@ def estimator_table(scene, electronics, methods=("thesis", "onboard", "vector", 
         raise ValueError("estimator_table with electronics needs rng (a numpy.random.Generator)")
     n = int(np.prod(scene.shape))
     simulate(Scene(sun=scene.sun.reshape(-1, 3)[:4], nadir=scene.nadir.reshape(-1, 3)[:4]), model=model)
-    begin = time.perf_counter()
-    ideal = simulate(scene, model=model)
-    forward = (time.perf_counter() - begin) / n
+    ideal, forward = _fastest(lambda: simulate(scene, model=model), max(3, repeats))
+    forward /= n
     readings = ideal if electronics is None else electronics.read(ideal, rng)
     told = {"altitude_km": scene.altitude_km, "albedo": 0.30, "earth_temperature_K": 288.0} if told is None else told
     bound = crlb(scene, model=model, electronics=electronics if electronics is not None else electronics_for(ideal))
@@ -276,9 +288,8 @@ def estimator_table(scene, electronics, methods=("thesis", "onboard", "vector", 
         few = Readings(*(getattr(readings, f).reshape(-1, 6)[:4] for f in ("epd_A", "bpw_A", "tps_C")), model=model)
         estimate(few, method=method, model=model,
                  **{k: (np.asarray(v).reshape(-1)[:4] if np.ndim(v) else v) for k, v in options.items()})
-        begin = time.perf_counter()
-        e = estimate(readings, method=method, model=model, **options)
-        seconds = (time.perf_counter() - begin) / n
+        e, seconds = _fastest(lambda: estimate(readings, method=method, model=model, **options), repeats)
+        seconds /= n
         study = {"sun_error_deg": angular_error_deg(e.sun_vector, scene.sun),
                  "earth_error_deg": angular_error_deg(e.earth_vector, scene.nadir), "eclipsed": scene.eclipsed}
         sun, earth = summary(study, "sun"), summary(study, "earth")

@@ -25,10 +25,16 @@ STEPS = np.array([1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 0.05])
 def tangent_basis(v):
     """Two unit vectors perpendicular to each unit vector ``v`` (..., 3) and to each other, (..., 2, 3)."""
     v = np.asarray(v, dtype=float)
-    helper = np.eye(3)[np.argmin(np.abs(v), axis=-1)]
-    e1 = np.cross(v, helper)
+    x, y, z = v[..., 0], v[..., 1], v[..., 2]
+    smallest = np.argmin(np.abs(v), axis=-1)
+    zero = np.zeros_like(x)
+    # v x e_k for the axis e_k along v's smallest component (written out: np.cross is slow on batches).
+    e1 = np.where((smallest == 0)[..., None], np.stack([zero, z, -y], -1),
+                  np.where((smallest == 1)[..., None], np.stack([-z, zero, x], -1), np.stack([y, -x, zero], -1)))
     e1 /= np.linalg.norm(e1, axis=-1, keepdims=True)
-    return np.stack([e1, np.cross(v, e1)], axis=-2)
+    a, b, c = e1[..., 0], e1[..., 1], e1[..., 2]
+    e2 = np.stack([y * c - z * b, z * a - x * c, x * b - y * a], -1)
+    return np.stack([e1, e2], axis=-2)
 
 
 def stacked(readings):
@@ -89,16 +95,23 @@ def predicted(scene, model, electronics=None, cap_nodes=CAP_NODES):
     return stacked(ideal if electronics is None else electronics.mean_reading(ideal))
 
 
-def predicted_measured(scene, model, electronics=None):
+def predicted_measured(scene, model, electronics=None, earths=None):
     """``measured(predicted(scene, model, electronics), electronics)``, (..., 18), without the round trips.
 
     Behind a circuit the thermopile's output voltage goes straight through the readback
     (:meth:`~pilsencube.electronics.Electronics.mean_readback`): no apparent temperature is computed
-    and turned back into a voltage.
+    and turned back into a voltage. ``earths`` (albedo, earth_temperature_K), each (V,) + scene.shape:
+    the same geometry with V other Earths, one cap quadrature (:func:`pilsencube.scene.detector_signals`);
+    the result gets that leading axis.
     """
-    if electronics is None:
+    if earths is None and electronics is None:
         return predicted(scene, model)
-    signals = detector_signals(scene, model)
+    if model == "thesis" and earths is not None:  # its tables have the Earth built in
+        one = predicted_measured(scene, model, electronics)
+        return np.broadcast_to(one, (len(earths[0]),) + one.shape)
+    signals = detector_signals(scene, model, earths=earths)
+    if electronics is None:
+        return np.concatenate([signals[..., :12], det.tps_apparent_temperature_C(signals[..., 12:])], axis=-1)
     return np.concatenate(electronics.mean_readback(signals[..., :6], signals[..., 6:12], signals[..., 12:]), axis=-1)
 
 

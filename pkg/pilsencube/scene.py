@@ -230,7 +230,7 @@ def earth_and_total(scene, model="physical", cap_nodes=CAP_NODES):
     return _blocked(scene, lambda block: _simulate_physical(block, ("earth", "total"), cap_nodes))
 
 
-def detector_signals(scene, model="physical", cap_nodes=CAP_NODES):
+def detector_signals(scene, model="physical", cap_nodes=CAP_NODES, earths=None):
     """What the 18 detectors put out, before any electronics: photocurrents (A) and thermopile output (V).
 
     ``simulate``'s ideal readings with the thermopile left as its output voltage
@@ -239,24 +239,44 @@ def detector_signals(scene, model="physical", cap_nodes=CAP_NODES):
     no temperature curve inverted and read back. The thesis model's TPS temperatures (script D.4, D.3's
     Sun) go through :func:`pilsencube.detectors.tps_output_for_temperature_V`, clipped to its 1-2000 K.
 
+    Parameters
+    ----------
+    scene : Scene
+    model : {"physical", "thesis"}
+    cap_nodes : (int, int)
+        As for :func:`simulate`.
+    earths : (albedo, earth_temperature_K), optional
+        Arrays of shape (V,) + scene.shape: the same geometry seen with V other Earths, from one cap
+        quadrature (the thesis model ignores them). The result gets that leading axis.
+
     Returns
     -------
-    ndarray, shape ``scene.shape + (18,)``
+    ndarray, shape ``scene.shape + (18,)`` (``(V,) + scene.shape + (18,)`` with ``earths``)
         EPD 1-6 (A), BPW 1-6 (A), TPS 1-6 (V).
     """
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a pilsencube.Scene, got {type(scene).__name__}")
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    if earths is not None:
+        earths = [np.broadcast_to(np.asarray(a, dtype=float), (len(a),) + scene.shape) for a in earths]
     if model == "thesis":
         r = _simulate_thesis(scene)
-        return np.concatenate([r.epd_A, r.bpw_A, det.tps_output_for_temperature_V(r.tps_C)], axis=-1)
-
-    def stacked(block):
-        ((epd, bpw, radiance),) = _physical_outputs(block, ("total",), cap_nodes)
-        return (np.concatenate([epd, bpw, det.tps_output_V(radiance)], axis=-1),)
-
-    return _blocked(scene, stacked)[0]
+        out = np.concatenate([r.epd_A, r.bpw_A, det.tps_output_for_temperature_V(r.tps_C)], axis=-1)
+        return out if earths is None else np.broadcast_to(out, (len(earths[0]),) + out.shape)
+    flat_shape = (int(np.prod(scene.shape)),)
+    flat = Scene._trusted(**{f.name: getattr(scene, f.name).reshape(flat_shape + getattr(scene, f.name).shape[len(scene.shape):])
+                             for f in fields(scene)})
+    parts = []
+    for start in range(0, max(flat_shape[0], 1), BLOCK):
+        block = _slice(flat, start)
+        variants = {} if earths is None else {
+            "albedo": earths[0].reshape((-1,) + flat_shape)[:, start:start + BLOCK],
+            "earth_temperature_K": earths[1].reshape((-1,) + flat_shape)[:, start:start + BLOCK]}
+        ((epd, bpw, radiance),) = _physical_outputs(block, ("total",), cap_nodes, **variants)
+        parts.append(np.concatenate(np.broadcast_arrays(epd, bpw, det.tps_output_V(radiance)), axis=-1))
+    out = np.concatenate(parts, axis=-2)
+    return out.reshape(out.shape[:-2] + scene.shape + (18,))
 
 
 def face_sweep(angle_deg, source="sun", model="physical", altitude_km=DEFAULT_ALTITUDE_KM, albedo=EARTH_ALBEDO,
@@ -359,20 +379,26 @@ def _simulate_physical(scene, parts=("total",), cap_nodes=CAP_NODES):
                           model="physical") for epd, bpw, radiance in _physical_outputs(scene, parts, cap_nodes))
 
 
-def _physical_outputs(scene, parts, cap_nodes):
-    """(EPD A, BPW A, TPS weighted band radiance W m^-2 sr^-1) for each of ``parts``, one cap quadrature."""
+def _physical_outputs(scene, parts, cap_nodes, albedo=None, earth_temperature_K=None):
+    """(EPD A, BPW A, TPS weighted band radiance W m^-2 sr^-1) for each of ``parts``, one cap quadrature.
+
+    ``albedo``, ``earth_temperature_K``: instead of the scene's, arrays of shape (V,) + scene.shape
+    (the outputs then get that leading axis): other Earths seen in the same geometry, no new quadrature.
+    """
+    albedo = scene.albedo if albedo is None else albedo
+    earth_temperature_K = scene.earth_temperature_K if earth_temperature_K is None else earth_temperature_K
     sun_band = _solar_band_responses()
     sunlit = ~scene.eclipsed[..., None]
     cos_sun = scene.sun @ FACE_NORMALS.T
     # (detector, [albedo, Earth view], ..., 6): Lambertian albedo radiance a E cos(sz) / pi per node.
     kernels = cap_integrals(scene.sun, scene.nadir, scene.altitude_km, _response_table(), cap_nodes)
-    albedo_over_pi = scene.albedo[..., None] / np.pi
+    albedo_over_pi = np.asarray(albedo)[..., None] / np.pi
     earth = {key: d.area_m2 * sun_band[key] * albedo_over_pi * kernels[i, 0]
              for i, (key, d) in enumerate((("epd", det.EPD365), ("bpw", det.BPW21)))}
     omega = det.tps_weighted_solid_angle_sr()
     earth_view = kernels[2, 1]
     earth_radiance = (sun_band["tps"] * albedo_over_pi * kernels[2, 0]
-                      + det.tps_band_radiance(scene.earth_temperature_K)[..., None] * earth_view
+                      + det.tps_band_radiance(earth_temperature_K)[..., None] * earth_view
                       + det.tps_band_radiance(SPACE_TEMPERATURE_K) * (omega - earth_view)) / omega
     out = []
     for part in parts:

@@ -61,15 +61,28 @@ def _predicted(scene, model, electronics):
 def _forward_jacobian(scene, base, model, electronics, free):
     """d readings / d unknowns by forward differences from ``base`` (the scenes' own readings), (n, 18, k).
 
-    The k displaced scenes share one batched call; an albedo near 1 steps down, staying inside [0, 1].
+    The displaced directions share one batched call; the albedo and temperature steps another, on the
+    same geometry (one cap quadrature for both). An albedo near 1 steps down, staying inside [0, 1].
     """
     steps = likelihood.STEPS[free]
     signed = np.broadcast_to(steps, scene.shape + (len(free),)).copy()
     if 4 in free:
         signed[:, free.index(4)] *= np.where(scene.albedo + steps[free.index(4)] > 1.0, -1.0, 1.0)
-    offsets = np.moveaxis(signed[..., None] * np.eye(len(free)), -2, 0)  # (k, n, k)
-    forward = _predicted(likelihood.displaced(scene, offsets, free), model, electronics)
-    return np.moveaxis((forward - base) / signed.T[..., None], 0, -1)
+    angles = [i for i, p in enumerate(free) if p < 4]
+    earths = [i for i, p in enumerate(free) if p >= 4]
+    columns = [None] * len(free)
+    if angles:
+        offsets = np.moveaxis(signed[:, angles, None] * np.eye(len(angles)), -2, 0)  # (a, n, a)
+        moved = _predicted(likelihood.displaced(scene, offsets, [free[i] for i in angles]), model, electronics)
+        for row, i in enumerate(angles):
+            columns[i] = moved[row]
+    if earths:
+        albedo = np.stack([scene.albedo + (signed[:, i] if free[i] == 4 else 0.0) for i in earths])
+        temperature = np.stack([scene.earth_temperature_K + (signed[:, i] if free[i] == 5 else 0.0) for i in earths])
+        other = likelihood.predicted_measured(scene, model, electronics, earths=(albedo, temperature))
+        for row, i in enumerate(earths):
+            columns[i] = other[row]
+    return np.stack([(c - base) / signed[:, i, None] for i, c in enumerate(columns)], axis=-1)
 
 
 def _fit(scene, observed, sigma, model, electronics, free, iterations):
@@ -80,7 +93,7 @@ def _fit(scene, observed, sigma, model, electronics, free, iterations):
     forward-model call. Where a step gained much less than foretold (``REFRESH``), or two failed, it is
     differenced again. A scene leaves the loop once converged (``CONVERGED``, ``SETTLED``): later
     iterations work on the scenes still moving only. Returns the fitted scenes, their chi-squares and
-    each scene's last Jacobian (n, 18, len(free)).
+    each scene's last Jacobian (n, 18, len(free)) and readings (n, 18).
     """
     steps = likelihood.STEPS[free]
     k = len(free)
@@ -133,18 +146,18 @@ def _fit(scene, observed, sigma, model, electronics, free, iterations):
         cost[active] = np.where(better, trial_cost, cost[active])
         damping[active] = np.where(better, damping[active] / 5, damping[active] * 5)
         rejected[active] = np.where(better, 0, rejected[active] + 1)
-        # Where the quadratic model foretold the gain badly, or two steps failed, Broyden's Jacobian is not
-        # good enough: differences afresh.
+        # Where the quadratic model foretold the gain of a long step badly, or two steps failed, Broyden's
+        # Jacobian is not good enough: differences afresh.
         foretold = 2 * np.sum(grad[..., 0] * step, axis=-1) - np.einsum("ni,nij,nj->n", step, jtj, step)
         with np.errstate(invalid="ignore", divide="ignore"):
-            poor = better & ~(gain > REFRESH * foretold)
+            poor = better & ~(gain > REFRESH * foretold) & (reachable > 10 * SETTLED)
         stale = active[poor | (rejected[active] >= 2)]
         if stale.size:
             jacobians[stale] = _forward_jacobian(_rows(scene, stale), base[stale], model, electronics, free)
             rejected[stale] = 0
         converged = (reachable < CONVERGED) | (better & ((gain < CONVERGED) | (reachable < SETTLED)))
         active = active[~converged & (damping[active] < 1e8)]
-    return scene, cost, jacobians
+    return scene, cost, jacobians, base
 
 
 _FIELDS = ("sun", "nadir", "altitude_km", "albedo", "earth_temperature_K")
@@ -166,21 +179,24 @@ def _put(values, rows, new):
     return out
 
 
-def _eclipse_start(nadir, observed, sigma, model, electronics, assumed):
-    """A Sun behind the Earth for scenes whose photodiodes show no Sun: the best of nine candidates.
+def _dusk_start(scene, observed, sigma, model, electronics):
+    """The Sun behind the Earth where, of nine candidates, it best explains the readings (nadir, albedo and
+    temperature as in ``scene``).
 
     Straight behind the Earth the visible ground is all night and the readings do not move with the
-    Sun, so a fit could not leave it; near the limb part of the ground may be lit (dusk in view). The
-    candidates: behind the centre, and eight points at 0.9 of the Earth's angular radius around it.
+    Sun; near the limb part of the ground may be lit (dusk in view). The candidates: behind the centre,
+    and eight points at 0.9 of the Earth's angular radius around it.
     """
-    rho = angular_radius_rad(assumed["altitude_km"])
-    basis = likelihood.tangent_basis(nadir)  # (n, 2, 3)
+    nadir = scene.nadir
+    rho = angular_radius_rad(scene.altitude_km)[:, None]
+    basis = likelihood.tangent_basis(nadir)  # (m, 2, 3)
     psi = np.arange(8) * np.pi / 4
     ring = (np.cos(0.9 * rho) * nadir[None] + np.sin(0.9 * rho)
             * (np.cos(psi)[:, None, None] * basis[None, :, 0] + np.sin(psi)[:, None, None] * basis[None, :, 1]))
-    candidates = np.concatenate([nadir[None], ring])  # (9, n, 3)
-    costs = np.sum(((observed - _predicted(Scene(sun=candidates, nadir=nadir, **assumed), model, electronics))
-                    / sigma) ** 2, axis=-1)
+    candidates = np.concatenate([nadir[None], ring])  # (9, m, 3)
+    tiled = Scene(**{**{name: np.broadcast_to(getattr(scene, name), (9,) + getattr(scene, name).shape)
+                        for name in _FIELDS}, "sun": candidates})
+    costs = np.sum(((observed - _predicted(tiled, model, electronics)) / sigma) ** 2, axis=-1)
     return np.take_along_axis(candidates, np.argmin(costs, axis=0)[None, :, None], axis=0)[0]
 
 
@@ -193,7 +209,7 @@ def _group_fit(start, observed, sigma, model, electronics, free, iterations, cor
     uncertainty is computed over, when more than the fitted ones (held ones that the readings may still
     see, e.g. the Sun in eclipse near the limb: its position in the shadow is not known).
     """
-    scene, cost, jac = _fit(start, observed, sigma, model, electronics, free, iterations)
+    scene, cost, jac, base = _fit(start, observed, sigma, model, electronics, free, iterations)
     limit = chi2.ppf(CONSISTENCY_QUANTILE, observed.shape[-1] - len(free))
     retry = np.flatnonzero(cost > limit) if corners else np.array([], dtype=int)
     if retry.size:
@@ -209,19 +225,23 @@ def _group_fit(start, observed, sigma, model, electronics, free, iterations, cor
                              / np.tile(sigma[retry], (count, 1))) ** 2, axis=-1).reshape(count, retry.size)
         chosen = np.argsort(start_cost, axis=0, kind="stable")[:RETRY_STARTS]  # (RETRY_STARTS, m) corners
         flat = (chosen * retry.size + np.arange(retry.size)).ravel()
-        fitted, fitted_cost, fitted_jac = _fit(_rows(starts, flat), np.tile(observed[retry], (RETRY_STARTS, 1)),
-                                               np.tile(sigma[retry], (RETRY_STARTS, 1)), model, electronics, free,
-                                               iterations)
+        tiles = (RETRY_STARTS, 1)
+        fitted, fitted_cost, fitted_jac, fitted_base = _fit(_rows(starts, flat), np.tile(observed[retry], tiles),
+                                                            np.tile(sigma[retry], tiles), model, electronics, free,
+                                                            iterations)
         choice = np.argmin(np.concatenate([cost[retry][None], fitted_cost.reshape(RETRY_STARTS, retry.size)]), axis=0)
         improved = choice > 0
         pick = (choice - 1) * retry.size + np.arange(retry.size)
         rows, picked = retry[improved], pick[improved]
         scene = Scene._trusted(**{name: _put(getattr(scene, name), rows, getattr(fitted, name)[picked]) for name in _FIELDS})
         cost, jac = _put(cost, rows, fitted_cost[picked]), _put(jac, rows, fitted_jac[picked])
+        base = _put(base, rows, fitted_base[picked])
     # The uncertainty as the Cramér-Rao bound has it: the Jacobian and the noise at the fit.
-    if uncertain is not None:
+    if uncertain is not None:  # the held unknowns' columns differenced at the fit, the others kept
+        held = [p for p in uncertain if p not in free]
+        extra = _forward_jacobian(scene, base, model, electronics, held)
+        jac = np.stack([jac[..., free.index(p)] if p in free else extra[..., held.index(p)] for p in uncertain], axis=-1)
         free = uncertain
-        jac = _forward_jacobian(scene, _predicted(scene, model, electronics), model, electronics, free)
     cov = likelihood.fisher_covariance(jac, sigma)
     where = {p: free.index(p) for p in free}
 
@@ -245,12 +265,12 @@ def _apart(v, fixed, angle_rad):
 
 
 def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, earth_temperature_K=None,
-                electronics=None, iterations=8):
+                electronics=None, iterations=12):
     """See :func:`pilsencube.estimate` (method="ml"); the assumed values are scalars here, None = unknown.
 
     Scenes whose photodiodes show no Sun (the vector estimate finds none) are fitted for nadir and the
     Earth's temperature, the Sun held behind the Earth where it best explains the readings
-    (:func:`_eclipse_start`) and the albedo left as assumed (reported NaN when unknown): no reading sees it
+    (:func:`_dusk_start`) and the albedo left as assumed (reported NaN when unknown): no reading sees it
     then. A Sun free in the shadow only slows the fit (its steps cross the limb); its unknown position
     enters their uncertainty instead. Those the fit cannot explain so are fitted again with every unknown
     free, like the others.
@@ -295,8 +315,18 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
     dark = np.flatnonzero(~np.isfinite(vector.sun_vector[:, 0]))
     unseen_albedo = np.zeros(n, dtype=bool)
     if dark.size:
-        fit["sun"][dark] = _eclipse_start(nadir0[dark], observed[dark], sigma[dark], model, electronics, assumed)
-        run(dark, [p for p in free if p not in (0, 1, 4)], corners=False, uncertain=[p for p in free if p != 4])
+        # Behind the Earth's centre first; where dusk in view leaves the readings unexplained, the Sun moves
+        # to the best of the candidates near the limb (at the fitted nadir and temperature) and they are
+        # fitted again.
+        held, uncertain = [p for p in free if p not in (0, 1, 4)], [p for p in free if p != 4]
+        fit["sun"][dark] = nadir0[dark]
+        run(dark, held, corners=False, uncertain=uncertain)
+        dusk = dark[fit["cost"][dark] > fit["limit"][dark]]
+        if dusk.size:
+            now = Scene(sun=fit["sun"][dusk], nadir=fit["nadir"][dusk], altitude_km=altitude_km,
+                        albedo=fit["albedo"][dusk], earth_temperature_K=fit["earth_temperature_K"][dusk])
+            fit["sun"][dusk] = _dusk_start(now, observed[dusk], sigma[dusk], model, electronics)
+            run(dusk, held, corners=False, uncertain=uncertain)
         explained = fit["cost"][dark] <= fit["limit"][dark]
         unseen_albedo[dark[explained]] = albedo is None
         dark = dark[explained]

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 import pilsencube as pc
-from pilsencube import evaluate
+from pilsencube import evaluate, orbit
 from pilsencube.electronics import THESIS_ELECTRONICS
 from pilsencube.geometry import angle_between_deg
 
@@ -181,3 +181,16 @@ def test_estimator_table_and_assumption_study():
     study = evaluate.assumption_study(readings, scene, "least_squares", "albedo", [0.2, 0.3])
     assert study["earth"][1] < 0.01 < study["earth"][0]  # told the truth (0.30) it is exact, told 0.2 it is not
     assert study["earth_undetermined"] == [0.0, 0.0]
+
+
+def test_orbit_pipeline_timing_times_every_stage_and_gets_the_attitude():
+    o = orbit.example_orbit()
+    t = orbit.time_range(o.epoch, 300.0, 1.0)
+    run = evaluate.orbit_pipeline_timing(o, t, repeats=2)
+    assert tuple(run["stages_s"]) == evaluate.ORBIT_STAGES and all(v > 0 for v in run["stages_s"].values())
+    assert run["total_s"] == pytest.approx(sum(run["stages_s"].values()))
+    assert run["ratio_to_simulate"] == pytest.approx(run["total_s"] / run["stages_s"]["simulate"])
+    error = np.linalg.norm(run["attitude_error_deg"], axis=-1)
+    assert run["samples"] == 300 and error.shape == (300,)
+    lit = ~run["eclipsed"]
+    assert lit.any() and np.nanmedian(error[lit]) < 0.5  # ideal readings, nadir pointing: the vector estimator

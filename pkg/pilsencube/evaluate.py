@@ -4,7 +4,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import likelihood
+from . import likelihood, orbit
 from .attitude import estimate
 from .attitude.thesis import apply_rules
 from .geometry import FACE_NORMALS, angle_between_deg, as_unit_vectors, azel_to_vector, vector_to_azel
@@ -337,3 +337,50 @@ def assumption_study(readings, scene, method, name, values, **fixed):
 
 __all__ = ["angular_error_deg", "crlb", "Bound", "estimator_table", "assumption_study", "fibonacci_sphere", "uniform_scenes", "error_study", "summary", "exact_rule_azel",
            "exact_rule_azimuth_error_deg"]
+
+
+#: The stages of :func:`orbit_pipeline_timing`, in order.
+ORBIT_STAGES = ("propagation + attitude", "body_scenes", "simulate", "estimate", "full_attitude")
+
+
+def orbit_pipeline_timing(orbit_, t, attitude=orbit.nadir_pointing, method="vector", electronics=None, seed=0,
+                          repeats=1):
+    """Time the way from an orbit to a three-axis attitude, stage by stage, against ``simulate`` alone.
+
+    The stages (:data:`ORBIT_STAGES`): the attitude the cube holds (``attitude(orbit_, t)``, SGP4 and the
+    frame included), :func:`pilsencube.orbit.body_scenes`, :func:`pilsencube.simulate` (behind
+    ``electronics`` when given, noise drawn from ``default_rng(seed)``), :func:`pilsencube.estimate`
+    (told the orbit's mean altitude) and the reference vectors with
+    :func:`pilsencube.orbit.full_attitude`. Each stage's time is the fastest of ``repeats`` runs of the
+    whole way (SGP4's and the Sun's remembered results cleared before each, so every run propagates
+    afresh): a shared machine's hiccups only ever add time.
+
+    Returns
+    -------
+    dict
+        ``stages_s`` (stage -> s), ``total_s``, ``ratio_to_simulate`` (total over the simulate stage),
+        ``samples``, and from the last run ``attitude_error_deg`` (N, 3) (:func:`pilsencube.orbit.attitude_error_deg`)
+        and ``eclipsed`` (N,).
+    """
+    best = dict.fromkeys(ORBIT_STAGES, np.inf)
+    for _ in range(int(repeats)):
+        orbit.TLEOrbit.state.cache_clear()
+        orbit.sun_position_eci_m.cache_clear()
+        times = [time.perf_counter()]
+        held = attitude(orbit_, t)
+        times.append(time.perf_counter())
+        scenes = orbit.body_scenes(orbit_, held, t)
+        times.append(time.perf_counter())
+        rng = None if electronics is None else np.random.default_rng(seed)
+        readings = simulate(scenes, noise=electronics, rng=rng)
+        times.append(time.perf_counter())
+        told = float(np.round(np.mean(scenes.altitude_km)))
+        estimated = estimate(readings, method=method, altitude_km=told)
+        times.append(time.perf_counter())
+        sun_ref, nadir_ref = orbit.reference_vectors(orbit_, t)
+        rotation = orbit.full_attitude(estimated.sun_vector, estimated.earth_vector, sun_ref, nadir_ref)
+        times.append(time.perf_counter())
+        best = {stage: min(best[stage], b - a) for stage, a, b in zip(ORBIT_STAGES, times[:-1], times[1:])}
+    total = sum(best.values())
+    return {"stages_s": best, "total_s": total, "ratio_to_simulate": total / best["simulate"], "samples": int(np.size(t)),
+            "attitude_error_deg": orbit.attitude_error_deg(rotation, held), "eclipsed": scenes.eclipsed}

@@ -6,13 +6,20 @@ readback of the forward model (:meth:`~pilsencube.electronics.Electronics.mean_r
 channel predicts its clip). The unknowns are the Sun's and the Earth's directions (tangent-plane
 steps, :mod:`pilsencube.likelihood`) and, when not given, the albedo and the Earth's temperature.
 
-Start: the vector estimate (and the assumed or mean albedo and temperature). Fit: batched
-Levenberg-Marquardt with a forward-difference Jacobian, every evaluation of a step in one ``simulate``
-call. Scenes whose fit does not explain the readings (chi-square above its 99.9 % point) are fitted
-again from the eight corners of the cube for the Sun, and the best fit kept. Reported: the fit, its
-1-sigma uncertainty from the Fisher information at the solution, and NaN where the fit is still
-inconsistent with the noise, or the readings do not determine a direction (the Sun in eclipse or dark
-photodiodes; the Earth with six equal thermopiles).
+Start: the vector estimate (and the assumed or mean albedo and temperature), moved so that a Sun the
+photodiodes see is not behind the Earth. Fit: batched Levenberg-Marquardt; the Jacobian by forward
+differences at the start, then Broyden updates from each step's readings (one forward-model call per
+iteration), differenced again where the steps go badly. Scenes whose photodiodes are dark are fitted for
+nadir and the temperature with the Sun held behind the Earth. Scenes whose fit does not explain the
+readings (chi-square above its 99.9 % point) are fitted again from the two corners of the cube that
+explain them best, and the best fit kept. Reported: the fit, its 1-sigma uncertainty from the Fisher
+information at the solution, and NaN where the fit is still inconsistent with the noise, or the
+readings do not determine a direction (the Sun in eclipse or dark photodiodes; the Earth with six
+equal thermopiles).
+
+The forward model's angular responses are looked up in a 65536-row table
+(:data:`pilsencube.scene.RESPONSE_TABLE_SIZE`): with 2048 rows the readings moved in steps comparable to
+the noise, and most fits wandered through all their iterations.
 """
 import numpy as np
 from scipy.stats import chi2

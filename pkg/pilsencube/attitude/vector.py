@@ -109,7 +109,9 @@ def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, a
         heat = np.zeros_like(tps)
         if np.any(rows):
             nodes = CAP_NODES if step == passes - 1 else COARSE_CAP_NODES
-            earth_only, total = earth_and_total(Scene(sun=sun[rows], nadir=nadir[rows], **assumed), model, nodes)
+            known = Scene._trusted(sun=sun[rows], nadir=nadir[rows],  # unit vectors; values checked by estimate()
+                                   **{name: np.full(np.count_nonzero(rows), float(value)) for name, value in assumed.items()})
+            earth_only, total = earth_and_total(known, model, nodes)
             heat[rows] = total.tps_C - earth_only.tps_C
             for key, name in keys:
                 earth_share[key][rows] = getattr(earth_only, name)

@@ -25,7 +25,11 @@ def main(method="vector"):
     electronics = pc.electronics.electronics_for(pc.simulate(orbit.body_scenes(orb, orbit.nadir_pointing, t)))
     result = {"samples": int(t.size), "method": method}
     for name, circuit in (("ideal", None), ("proposed electronics", electronics)):
-        run = evaluate.orbit_pipeline_timing(orb, t, method=method, electronics=circuit, repeats=REPEATS)
+        # Maximum likelihood is told the circuit and each sample's altitude, and fits albedo and temperature.
+        options = ({"told_altitude": "each", "estimate_options": {"electronics": circuit, "albedo": None,
+                                                                  "earth_temperature_K": None}}
+                   if method == "ml" else {})
+        run = evaluate.orbit_pipeline_timing(orb, t, method=method, electronics=circuit, repeats=REPEATS, **options)
         error = np.linalg.norm(run["attitude_error_deg"], axis=-1)
         result[name] = {"stages_s": run["stages_s"], "ratio_to_simulate": run["ratio_to_simulate"],
                         "attitude_error_median_deg": float(np.nanmedian(error)),

@@ -194,3 +194,5 @@ def test_orbit_pipeline_timing_times_every_stage_and_gets_the_attitude():
     assert run["samples"] == 300 and error.shape == (300,)
     lit = ~run["eclipsed"]
     assert lit.any() and np.nanmedian(error[lit]) < 0.5  # ideal readings, nadir pointing: the vector estimator
+    with pytest.raises(ValueError, match="told_altitude"):
+        evaluate.orbit_pipeline_timing(o, t[:5], told_altitude="median")

@@ -344,16 +344,20 @@ ORBIT_STAGES = ("propagation + attitude", "body_scenes", "simulate", "estimate",
 
 
 def orbit_pipeline_timing(orbit_, t, attitude=orbit.nadir_pointing, method="vector", electronics=None, seed=0,
-                          repeats=1):
+                          repeats=1, told_altitude="mean", estimate_options=None):
     """Time the way from an orbit to a three-axis attitude, stage by stage, against ``simulate`` alone.
 
     The stages (:data:`ORBIT_STAGES`): the attitude the cube holds (``attitude(orbit_, t)``, SGP4 and the
     frame included), :func:`pilsencube.orbit.body_scenes`, :func:`pilsencube.simulate` (behind
     ``electronics`` when given, noise drawn from ``default_rng(seed)``), :func:`pilsencube.estimate`
-    (told the orbit's mean altitude) and the reference vectors with
+    (told the orbit's mean altitude, or with ``told_altitude="each"`` every sample's: maximum
+    likelihood needs it, a few km wrong and its fits no longer explain the readings) and the reference
+    vectors with
     :func:`pilsencube.orbit.full_attitude`. Each stage's time is the fastest of ``repeats`` runs of the
     whole way (SGP4's and the Sun's remembered results cleared before each, so every run propagates
-    afresh): a shared machine's hiccups only ever add time.
+    afresh): a shared machine's hiccups only ever add time. ``estimate_options`` (a dict) go to
+    :func:`pilsencube.estimate`, e.g. for ``method="ml"`` the circuit and the unknowns:
+    ``{"electronics": circuit, "albedo": None, "earth_temperature_K": None}``.
 
     Returns
     -------
@@ -374,8 +378,10 @@ def orbit_pipeline_timing(orbit_, t, attitude=orbit.nadir_pointing, method="vect
         rng = None if electronics is None else np.random.default_rng(seed)
         readings = simulate(scenes, noise=electronics, rng=rng)
         times.append(time.perf_counter())
-        told = float(np.round(np.mean(scenes.altitude_km)))
-        estimated = estimate(readings, method=method, altitude_km=told)
+        if told_altitude not in ("mean", "each"):
+            raise ValueError(f"told_altitude must be 'mean' or 'each', got {told_altitude!r}")
+        told = float(np.round(np.mean(scenes.altitude_km))) if told_altitude == "mean" else scenes.altitude_km
+        estimated = estimate(readings, method=method, altitude_km=told, **(estimate_options or {}))
         times.append(time.perf_counter())
         sun_ref, nadir_ref = orbit.reference_vectors(orbit_, t)
         rotation = orbit.full_attitude(estimated.sun_vector, estimated.earth_vector, sun_ref, nadir_ref)

@@ -310,6 +310,12 @@ function earthFromTps(tps, tc) {  // _earth_from_tps
   return direction(tps.map((t) => Math.cos((t > blind ? invert(t, tc) : blindAngle) * DEG)));
 }
 function asVector(azel) { return Number.isFinite(azel[0]) ? azelToVector(azel[0], azel[1]) : null; }
+function meanDirection(a, b) {  // _mean_direction: the normalised sum, either alone, null for neither
+  const v = [0, 0, 0];
+  for (const d of [a, b]) if (d) for (let i = 0; i < 3; i++) v[i] += d[i];
+  const n = Math.hypot(...v);
+  return n > 0 ? v.map((x) => x / n) : null;
+}
 function vectorEstimate(d, model, r, altitude, c) {  // attitude.vector.vector_estimate
   const keys = [["epd", "epd_A"], ["bpw", "bpw_A"]], per = {};
   const floors = { epd: c.epd_sun[0] * 1e-3, bpw: c.bpw_sun[0] * 1e-3 };
@@ -323,26 +329,24 @@ function vectorEstimate(d, model, r, altitude, c) {  // attitude.vector.vector_e
     const clean = seen.map((v, i) => v && earthless[i]);
     per[k] = fromFaces(r[name], clean.some((v) => v) ? clean : seen, c[k + "_sun"]);
   }
-  let sun = asVector(combine([per.epd, per.bpw]));
+  let sun = meanDirection(asVector(per.epd), asVector(per.bpw));
   let heat = [0, 0, 0, 0, 0, 0], earth = [NaN, NaN];
   for (let pass = 0; pass < 3; pass++) {
     earth = earthFromTps(r.tps_C.map((t, i) => t - heat[i]), c.tps);
-    const nadirEst = asVector(earth), known = nadirEst !== null;
-    const nadir = known ? nadirEst : [0, 0, -1];
-    const lit = sun !== null;
-    const sunDir = lit ? sun : [-nadir[0], -nadir[1], -nadir[2]];
-    const earthOnly = simulate(d, model, sunDir, nadir, altitude, false);
-    if (lit && known) {
-      const withSun = simulate(d, model, sunDir, nadir, altitude, true);
+    const nadir = asVector(earth);
+    // The Earth's share where both directions are known; elsewhere there is no albedo or Sun to predict.
+    let earthOnly = null;
+    heat = [0, 0, 0, 0, 0, 0];
+    if (sun !== null && nadir !== null) {
+      earthOnly = simulate(d, model, sun, nadir, altitude, false);
+      const withSun = simulate(d, model, sun, nadir, altitude, true);
       heat = withSun.tps_C.map((t, i) => t - earthOnly.tps_C[i]);
-    } else {
-      heat = [0, 0, 0, 0, 0, 0];
     }
     for (const [k, name] of keys) {
-      const residual = r[name].map((v, i) => v - (known ? earthOnly[name][i] : 0));
+      const residual = r[name].map((v, i) => v - (earthOnly ? earthOnly[name][i] : 0));
       per[k] = fromFaces(residual, residual.map((v) => v > floors[k]), c[k + "_sun"]);
     }
-    sun = asVector(combine([per.epd, per.bpw]));
+    sun = meanDirection(asVector(per.epd), asVector(per.bpw));
   }
   const s = combine([per.epd, per.bpw]);
   return { sun_az: s[0], sun_el: s[1], earth_az: earth[0], earth_el: earth[1] };

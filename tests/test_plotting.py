@@ -433,6 +433,10 @@ def test_estimator_medians():
     assert len(ax.patches) == 6 and ax.get_yscale() == "log"
     _unit(ax.get_ylabel(), "°")
     assert [t.get_text() for t in ax.get_xticklabels()] == ["vector", "ml", "bound"]
+    # A median of the 0.1 % of scenes an estimator determines gets no bar (height 0 on the log axis).
+    blind = [dict(r, sun={**r["sun"], "undetermined": 0.999}) if r["method"] == "ml" else r for r in rows]
+    heights = [p.get_height() for p in plotting.estimator_medians({"thesis": blind}).axes[0].patches]
+    assert heights == [0.4, 0.0, 0.006]
 
 
 def test_assumption_errors():

@@ -1027,6 +1027,10 @@ def bound_maps(panels, vmin=1e-3, vmax=10.0):
     return fig
 
 
+#: :func:`estimator_medians` draws no bar for an estimator that determines fewer scenes than this leaves.
+MOSTLY_UNDETERMINED = 0.99
+
+
 def estimator_medians(tables, body="sun"):
     """Median angular error of each estimator next to the bound, per circuit, on a logarithmic axis.
 
@@ -1036,6 +1040,9 @@ def estimator_medians(tables, body="sun"):
         Circuit name -> rows of :func:`pilsencube.evaluate.estimator_table`.
     body : {"sun", "earth"}
 
+    An estimator that leaves more than :data:`MOSTLY_UNDETERMINED` of the scenes undetermined gets no
+    bar: the median of the few it determines says nothing about it.
+
     Returns
     -------
     matplotlib.figure.Figure
@@ -1044,7 +1051,8 @@ def estimator_medians(tables, body="sun"):
     names = [r["method"] for r in next(iter(tables.values()))]
     width = 0.8 / len(tables)
     for k, (circuit, rows) in enumerate(tables.items()):
-        values = [r[body]["median"] for r in rows]
+        values = [np.nan if r[body].get("undetermined", 0.0) > MOSTLY_UNDETERMINED else r[body]["median"]
+                  for r in rows]
         x = np.arange(len(rows)) + (k - (len(tables) - 1) / 2) * width
         ax.bar(x, np.nan_to_num(values, nan=0.0), width, label=circuit)
     ax.set_xticks(range(len(names)), [n.replace("_", " ") for n in names])

@@ -5,7 +5,7 @@ import pytest
 
 import pilsencube as pc
 from pilsencube import evaluate, likelihood
-from pilsencube.electronics import electronics_for
+from pilsencube.electronics import THESIS_ELECTRONICS, electronics_for
 from conftest import random_unit_vectors
 
 
@@ -88,3 +88,12 @@ def test_predicted_measured_skips_the_round_trips_and_changes_nothing(model, rng
     # The thermopile in volts behind a circuit, in deg C without one.
     assert np.all(np.abs(likelihood.predicted_measured(scene, model, electronics)[..., 12:]) < 1.0)
     assert np.any(likelihood.predicted_measured(scene, model)[..., 12:] < -50.0)
+
+
+def test_crlb_reports_bounds_wider_than_a_hemisphere_as_undetermined(rng):
+    b = evaluate.crlb(evaluate.uniform_scenes(300, rng), electronics=THESIS_ELECTRONICS)
+    raw = np.degrees(np.sqrt(b.covariance[..., 2, 2] + b.covariance[..., 3, 3]))
+    assert np.nanmax(b.earth_deg) <= evaluate.UNDETERMINED_DEG
+    wide = raw > evaluate.UNDETERMINED_DEG
+    assert wide.any() and np.all(np.isnan(b.earth_deg[wide]))  # the thesis circuit's blind thermopiles
+    assert np.all(b.earth_deg[~wide & np.isfinite(raw)] == raw[~wide & np.isfinite(raw)])

@@ -161,6 +161,10 @@ def exact_rule_azimuth_error_deg(az_deg, el_deg):
     return (rule_az - az_deg + 180.0) % 360.0 - 180.0
 
 
+#: A bound wider than this (deg, a hemisphere) is reported as undetermined (NaN) by :func:`crlb`.
+UNDETERMINED_DEG = 90.0
+
+
 @dataclass(frozen=True)
 class Bound:
     """The Cramér-Rao bound of a batch of scenes.
@@ -170,7 +174,8 @@ class Bound:
     sun_deg, earth_deg : ndarray, shape (...)
         Lowest rms angular error any unbiased estimator can reach for the Sun's and the Earth's direction,
         deg: the square root of the trace of the direction's 2 x 2 tangent-plane covariance. NaN where the
-        readings do not determine the direction (the Sun in eclipse).
+        readings do not determine the direction (the Sun in eclipse), or where the bound is wider than
+        :data:`UNDETERMINED_DEG`: the local, linearised bound means nothing there but "not determined".
     covariance : ndarray, shape (..., F, F)
         The bound on the covariance of the ``parameters`` (rad^2 for the angles; albedo; K^2).
     parameters : tuple of str
@@ -226,7 +231,10 @@ def crlb(scene, model="physical", electronics=None, albedo=None, earth_temperatu
         sun_nan = np.full(cov.shape, np.nan)
         sun_nan[..., 2:, 2:] = earth_only
         cov = np.where(eclipsed[..., None, None], sun_nan, cov)
-    trace = lambda k: np.degrees(np.sqrt(cov[..., k, k] + cov[..., k + 1, k + 1]))  # noqa: E731
+    def trace(k):
+        bound = np.degrees(np.sqrt(cov[..., k, k] + cov[..., k + 1, k + 1]))
+        return np.where(bound > UNDETERMINED_DEG, np.nan, bound)
+
     return Bound(sun_deg=trace(0), earth_deg=trace(2), covariance=cov,
                  parameters=tuple(likelihood.PARAMETERS[k] for k in free))
 

@@ -79,7 +79,7 @@ def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, a
     from every face when none of those is lit. Then ``passes`` times, with one forward-model call
     (:func:`pilsencube.scene.earth_and_total`) for the scenes where both directions are known, on
     :data:`COARSE_CAP_NODES` but for the last: nadir from the thermopiles less the Sun's predicted heat,
-    the Sun from the photodiodes less the predicted albedo.
+    the Sun from the photodiodes less the predicted albedo; and a last nadir from the last pass's heat.
     """
     assumed = {"altitude_km": altitude_km, "albedo": albedo, "earth_temperature_K": earth_temperature_K}
     curves = model_curves(model, **assumed)
@@ -119,8 +119,8 @@ def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, a
             residual = values[key] - earth_share[key]
             per[f"sun_{key}"] = _from_faces(residual, residual > floors[key], curves[f"{key}_sun"])
         sun = _mean_direction(per["sun_epd"], per["sun_bpw"])
-    if passes == 0:
-        per["earth_tps"] = nadir
+    # The last pass's heat, from the forward model's own quadrature, for the final nadir too.
+    per["earth_tps"] = _earth_from_tps(tps - heat, curves)
     per = {name: _azel(d) for name, d in per.items()}
     sun_az, sun_el = combine([per["sun_epd"], per["sun_bpw"]])
     earth_az, earth_el = per["earth_tps"]

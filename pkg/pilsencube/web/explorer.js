@@ -348,6 +348,7 @@ function vectorEstimate(d, model, r, altitude, c) {  // attitude.vector.vector_e
     }
     sun = meanDirection(asVector(per.epd), asVector(per.bpw));
   }
+  earth = earthFromTps(r.tps_C.map((t, i) => t - heat[i]), c.tps);  // the last pass's heat, for nadir too
   const s = combine([per.epd, per.bpw]);
   return { sun_az: s[0], sun_el: s[1], earth_az: earth[0], earth_el: earth[1] };
 }

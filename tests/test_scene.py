@@ -215,6 +215,13 @@ def test_detector_signals_are_the_readings_before_the_temperature_curve(model, r
     np.testing.assert_allclose(signals[:, 12:], det.tps_output_for_temperature_V(r.tps_C), rtol=1e-9, atol=1e-15)
     with pytest.raises(ValueError, match="model"):
         scene.detector_signals(s, "flat")
+    # Other Earths on the same geometry: what each Earth's own scenes give, across the block boundary too.
+    albedo, temperature = np.array([[0.2], [0.4]]) + 0 * s.albedo, np.array([[250.0], [300.0]]) + 0 * s.albedo
+    variants = scene.detector_signals(s, model, earths=(albedo, temperature))
+    assert variants.shape == (2, n, 18)
+    for k in range(2):
+        own = pc.Scene(sun=s.sun, nadir=s.nadir, albedo=albedo[k], earth_temperature_K=temperature[k])
+        np.testing.assert_allclose(variants[k], scene.detector_signals(own, model), rtol=1e-12, atol=1e-30)
 
 
 def test_fewer_cap_nodes_are_coarser_but_close(rng):

@@ -264,19 +264,13 @@ def detector_signals(scene, model="physical", cap_nodes=CAP_NODES, earths=None):
         r = _simulate_thesis(scene)
         out = np.concatenate([r.epd_A, r.bpw_A, det.tps_output_for_temperature_V(r.tps_C)], axis=-1)
         return out if earths is None else np.broadcast_to(out, (len(earths[0]),) + out.shape)
-    flat_shape = (int(np.prod(scene.shape)),)
-    flat = Scene._trusted(**{f.name: getattr(scene, f.name).reshape(flat_shape + getattr(scene, f.name).shape[len(scene.shape):])
-                             for f in fields(scene)})
-    parts = []
-    for start in range(0, max(flat_shape[0], 1), BLOCK):
-        block = _slice(flat, start)
-        variants = {} if earths is None else {
-            "albedo": earths[0].reshape((-1,) + flat_shape)[:, start:start + BLOCK],
-            "earth_temperature_K": earths[1].reshape((-1,) + flat_shape)[:, start:start + BLOCK]}
-        ((epd, bpw, radiance),) = _physical_outputs(block, ("total",), cap_nodes, **variants)
-        parts.append(np.concatenate(np.broadcast_arrays(epd, bpw, det.tps_output_V(radiance)), axis=-1))
-    out = np.concatenate(parts, axis=-2)
-    return out.reshape(out.shape[:-2] + scene.shape + (18,))
+
+    def stacked(block, *variants):
+        earth = dict(zip(("albedo", "earth_temperature_K"), variants))
+        ((epd, bpw, radiance),) = _physical_outputs(block, ("total",), cap_nodes, **earth)
+        return (np.concatenate(np.broadcast_arrays(epd, bpw, det.tps_output_V(radiance)), axis=-1),)
+
+    return _blocked(scene, stacked, () if earths is None else earths)[0]
 
 
 def face_sweep(angle_deg, source="sun", model="physical", altitude_km=DEFAULT_ALTITUDE_KM, albedo=EARTH_ALBEDO,
@@ -326,21 +320,30 @@ def _slice(flat, start):
     return Scene._trusted(**{f.name: getattr(flat, f.name)[start:start + BLOCK] for f in fields(flat)})
 
 
-def _blocked(scene, compute):
-    """``compute`` (a Scene -> tuple of Readings or arrays) applied block by block: bounded memory, same result."""
+def _blocked(scene, compute, extras=()):
+    """``compute`` (a Scene -> tuple of Readings or arrays) applied block by block: bounded memory, same result.
+
+    ``extras``: arrays of shape (V,) + scene.shape, sliced with the scenes and passed on as
+    ``compute(block, *extra_blocks)``; the results' leading axes come before the batch's.
+    """
     if int(np.prod(scene.shape)) <= BLOCK:
-        return compute(scene)
-    flat = Scene._trusted(**{f.name: getattr(scene, f.name).reshape((-1,) + getattr(scene, f.name).shape[len(scene.shape):])
+        return compute(scene, *extras)
+    size = int(np.prod(scene.shape))
+    flat = Scene._trusted(**{f.name: getattr(scene, f.name).reshape((size,) + getattr(scene, f.name).shape[len(scene.shape):])
                              for f in fields(scene)})
-    parts = [compute(_slice(flat, start)) for start in range(0, flat.shape[0], BLOCK)]
+    extras = [np.reshape(e, (len(e), size)) for e in extras]
+    parts = [compute(_slice(flat, start), *(e[:, start:start + BLOCK] for e in extras))
+             for start in range(0, size, BLOCK)]
     return tuple(_joined([p[k] for p in parts], scene.shape) for k in range(len(parts[0])))
 
 
 def _joined(pieces, shape):
+    """Blocks of Readings, or of arrays shaped (..., block, 18), put back into batch ``shape``."""
     if isinstance(pieces[0], Readings):
         return Readings(**{name: _joined([getattr(p, name) for p in pieces], shape) for name in READING_FIELDS},
                         model=pieces[0].model)
-    return np.concatenate(pieces).reshape(shape + pieces[0].shape[1:])
+    out = np.concatenate(pieces, axis=-2)
+    return out.reshape(out.shape[:-2] + shape + out.shape[-1:])
 
 
 def _simulate_thesis(scene, sun_direct=True):
@@ -370,7 +373,8 @@ def _solar_band_responses():
 
 @lru_cache(maxsize=1)
 def _response_table():
-    return response_table([det.EPD365.angular_response, det.BPW21.angular_response, det.TPS230.angular_response], size=RESPONSE_TABLE_SIZE)
+    responses = [det.EPD365.angular_response, det.BPW21.angular_response, det.TPS230.angular_response]
+    return response_table(responses, size=RESPONSE_TABLE_SIZE)
 
 
 def _simulate_physical(scene, parts=("total",), cap_nodes=CAP_NODES):

@@ -102,7 +102,7 @@ def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, a
     sun = _mean_direction(per["sun_epd"], per["sun_bpw"])
     heat = np.zeros_like(tps)
     for step in range(passes):
-        per["earth_tps"] = nadir = _earth_from_tps(tps - heat, curves)
+        nadir = _earth_from_tps(tps - heat, curves)
         # The Earth's share where both directions are known; elsewhere there is no albedo or Sun to predict.
         rows = np.isfinite(nadir[..., 0]) & np.isfinite(sun[..., 0])
         earth_share = {key: np.zeros_like(tps) for key, _ in keys}

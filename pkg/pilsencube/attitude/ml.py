@@ -209,7 +209,8 @@ def _dusk_start(scene, observed, sigma, model, electronics):
 
 def _group_fit(start, observed, sigma, model, electronics, free, iterations, corners, uncertain=None):
     """Fit one group of scenes over the ``free`` unknowns; with ``corners``, inconsistent fits start again
-    with the Sun at each corner of the cube and the best fit is kept.
+    with the Sun at the cube's corners that best explain the readings (:data:`RETRY_STARTS` of the eight),
+    and the best fit is kept.
 
     Returns the scenes, chi-squares, the chi-square limit and the 1-sigma uncertainties (deg) of the
     Sun and of nadir (NaN for a direction that is not free). ``uncertain``: the unknowns the

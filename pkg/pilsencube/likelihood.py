@@ -11,7 +11,6 @@ TPS 1-6; with an :class:`pilsencube.electronics.Electronics` they are its noise-
 import numpy as np
 
 from . import detectors as det
-from .earth import CAP_NODES
 from .scene import READING_FIELDS, Readings, Scene, detector_signals, simulate
 
 #: The unknowns, in order: the Sun's direction (2 tangent angles, rad), nadir's (2), albedo, Earth temperature (K).
@@ -86,12 +85,9 @@ def moved(scene, delta, free):
                           earth_temperature_K=np.clip(scene.earth_temperature_K + step[..., 5], 1.0, 2000.0))
 
 
-def predicted(scene, model, electronics=None, cap_nodes=CAP_NODES):
-    """Stacked readings the scenes give (..., 18): ideal, or the electronics' noise-free readback.
-
-    ``cap_nodes``: the physical model's cap quadrature (:func:`pilsencube.simulate`).
-    """
-    ideal = simulate(scene, model=model, cap_nodes=cap_nodes)
+def predicted(scene, model, electronics=None):
+    """Stacked readings the scenes give (..., 18): ideal, or the electronics' noise-free readback."""
+    ideal = simulate(scene, model=model)
     return stacked(ideal if electronics is None else electronics.mean_reading(ideal))
 
 

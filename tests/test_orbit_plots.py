@@ -1,26 +1,18 @@
 """pilsencube.orbit_plots: every figure drawn on Agg from a short orbit, returned, labelled with units."""
-import inspect
-
 import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 import pilsencube as pc  # noqa: E402
+from conftest import public_functions  # noqa: E402
 from pilsencube import orbit, orbit_plots  # noqa: E402
 
-PUBLIC = sorted(name for name, obj in vars(orbit_plots).items()
-                if inspect.isfunction(obj) and obj.__module__ == orbit_plots.__name__ and not name.startswith("_"))
-
-
-@pytest.fixture(autouse=True)
-def close_figures():
-    yield
-    plt.close("all")
+PUBLIC = public_functions(orbit_plots)
+pytestmark = pytest.mark.usefixtures("close_figures")
 
 
 @pytest.fixture(scope="module")

@@ -13,17 +13,12 @@ from matplotlib.figure import Figure  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
 import pilsencube as pc  # noqa: E402
+from conftest import public_functions  # noqa: E402
 from pilsencube import electronics as el, noise, plotting, quantize, thesis_data as td  # noqa: E402
 from pilsencube.reproduce import c1_physical_currents_A  # noqa: E402
 
-PUBLIC = sorted(name for name, obj in vars(plotting).items()
-                if inspect.isfunction(obj) and obj.__module__ == plotting.__name__ and not name.startswith("_"))
-
-
-@pytest.fixture(autouse=True)
-def close_figures():
-    yield
-    plt.close("all")
+PUBLIC = public_functions(plotting)
+pytestmark = pytest.mark.usefixtures("close_figures")
 
 
 @pytest.fixture(scope="module")

@@ -7,6 +7,7 @@ hours from the first sample. A view on top of the package: nothing imports it.
 import matplotlib.pyplot as plt
 import numpy as np
 
+from .geometry import angle_between_deg
 from .orbit import seconds_since
 
 WIDTH_IN = 7.0  # 688 px at the book's 98 dpi
@@ -170,9 +171,6 @@ def directions_over_time(t, sun_true, sun_est, nadir_true, nadir_est, eclipsed=N
         v = np.asarray(v, dtype=float)
         return np.degrees(np.arctan2(v[:, 2], np.hypot(v[:, 0], v[:, 1])))
 
-    def error(u, v):
-        return np.degrees(np.arccos(np.clip(np.sum(np.asarray(u) * np.asarray(v), -1), -1, 1)))
-
     for ax, (true, est, name) in zip(axes[:2], ((sun_true, sun_est, "Sun"), (nadir_true, nadir_est, "nadir"))):
         if eclipsed is not None:
             _shade_eclipse(ax, x, eclipsed)
@@ -184,8 +182,8 @@ def directions_over_time(t, sun_true, sun_est, nadir_true, nadir_est, eclipsed=N
         ax.legend(fontsize="x-small", loc="upper right", markerscale=6)
     if eclipsed is not None:
         _shade_eclipse(axes[2], x, eclipsed)
-    axes[2].semilogy(x, error(sun_est, sun_true), ".", ms=1.5, color="tab:orange", label="Sun")
-    axes[2].semilogy(x, error(nadir_est, nadir_true), ".", ms=1.5, color="tab:blue", label="nadir")
+    axes[2].semilogy(x, angle_between_deg(sun_est, sun_true), ".", ms=1.5, color="tab:orange", label="Sun")
+    axes[2].semilogy(x, angle_between_deg(nadir_est, nadir_true), ".", ms=1.5, color="tab:blue", label="nadir")
     axes[2].set_ylabel("angular error (°)")
     axes[2].set_xlabel("time (min)")
     axes[2].grid(alpha=0.3, which="both")

@@ -93,6 +93,11 @@ def _goto(page, url):
     page.goto(url, wait_until="load")
     for _ in range(3):
         try:
+            # A meta refresh navigates after "load": wait for its target, or the checks race the navigation.
+            target = page.evaluate("""() => { const m = document.querySelector('meta[http-equiv="Refresh" i]');
+                                              return m ? m.content.split('url=')[1] : null; }""")
+            if target:
+                page.wait_for_url(f"**/{target}", wait_until="load")
             page.evaluate("""() => (window.MathJax && MathJax.startup && MathJax.startup.promise)
                                    ? MathJax.startup.promise.then(() => true) : false""")
             return

@@ -287,6 +287,17 @@ def test_vector_method_removes_the_suns_heat_and_starts_off_the_earth(rng):
     assert np.nanmedian(angular_error_deg(e.sun_vector, scene.sun)[lit]) < 1.0
 
 
+def test_vector_method_takes_the_sun_from_one_face_of_each_pair(rng):
+    # Nadir straight below and the Sun 3-22 deg above the cube's horizontal: the ground below is near the
+    # terminator and the nadir face reads albedo the prediction partly misses. Counted as Sun on the face
+    # opposite the lit top face, it had tilted the Sun down by ~1 deg (0.97 deg median before).
+    n = 300
+    sun = pc.azel_to_vector(rng.uniform(0.0, 360.0, n), rng.uniform(3.0, 22.0, n))
+    e = pc.estimate(pc.simulate(pc.Scene(sun=sun, nadir=np.array([0.0, 0.0, -1.0]))), method="vector")
+    err = angular_error_deg(e.sun_vector, sun)
+    assert np.median(err) < 0.05 and np.percentile(err, 95) < 0.1
+
+
 def test_onboard_repair_finds_the_sun_the_thesis_split_bars(rng):
     from pilsencube.attitude.onboard import MARGIN_C, earth_threshold_C
     from pilsencube.scene import face_sweep

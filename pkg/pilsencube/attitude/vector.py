@@ -9,7 +9,8 @@ The Earth comes from the six TPS readings inverted on the apparent-temperature-v
 face: the albedo the forward model predicts for the estimated Earth (and Sun, for the physical model's
 phase) is subtracted from each photodiode reading, and the remainder is the Sun's. The first Sun guess
 uses only the faces that cannot see the Earth, so no albedo pulls it towards the day side of the Earth;
-then three passes refine both. The thesis instead discards every face that sees the Earth, which leaves
+then three passes refine both. Of each pair of opposite faces only the brighter counts for the Sun, which
+lights at most one of them. The thesis instead discards every face that sees the Earth, which leaves
 the Sun undetermined or wrong whenever the two share a face.
 """
 import numpy as np
@@ -24,6 +25,8 @@ from .common import Estimate, combine, face_split
 #: The cap quadrature of every pass but the last: a third of the cost, within ~0.4 % of the brightest face;
 #: the last pass uses the forward model's own (:data:`pilsencube.earth.CAP_NODES`).
 COARSE_CAP_NODES = (3, 8)
+#: The face opposite each face (1-3, 2-4, 5-6, zero-based).
+OPPOSITE_FACE = np.array([2, 3, 0, 1, 5, 4])
 
 
 def _invert(values, angle_deg, curve):
@@ -51,6 +54,17 @@ def _from_faces(values, mask, curve):
     lit = mask & (np.asarray(values) > c[-1])
     cosines = np.where(lit, np.cos(np.radians(_invert(values, angle_deg, c))), 0.0)
     return _direction(cosines)
+
+
+def _sun_from_faces(values, mask, curve):
+    """The Sun from one kind of photodiode: of each pair of opposite faces only the brighter is used.
+
+    One direction lights at most one face of a pair. The other reads only albedo, and whatever of it the
+    prediction misses (most near the terminator, where the albedo changes fastest with the Sun's height)
+    would otherwise count as Sun on the wrong side.
+    """
+    values = np.asarray(values)
+    return _from_faces(values, mask & (values > values[..., OPPOSITE_FACE]), curve)
 
 
 def _earth_from_tps(tps, curves):
@@ -98,7 +112,7 @@ def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, a
         seen = values[key] > floors[key]
         clean = seen & earthless
         only_clean = np.any(clean, axis=-1, keepdims=True)
-        per[f"sun_{key}"] = _from_faces(values[key], np.where(only_clean, clean, seen), curves[f"{key}_sun"])
+        per[f"sun_{key}"] = _sun_from_faces(values[key], np.where(only_clean, clean, seen), curves[f"{key}_sun"])
     sun = _mean_direction(per["sun_epd"], per["sun_bpw"])
     heat = np.zeros_like(tps)
     for step in range(passes):
@@ -117,7 +131,7 @@ def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, a
                 earth_share[key][rows] = getattr(earth_only, name)
         for key, _ in keys:
             residual = values[key] - earth_share[key]
-            per[f"sun_{key}"] = _from_faces(residual, residual > floors[key], curves[f"{key}_sun"])
+            per[f"sun_{key}"] = _sun_from_faces(residual, residual > floors[key], curves[f"{key}_sun"])
         sun = _mean_direction(per["sun_epd"], per["sun_bpw"])
     # The last pass's heat, from the forward model's own quadrature, for the final nadir too.
     per["earth_tps"] = _earth_from_tps(tps - heat, curves)

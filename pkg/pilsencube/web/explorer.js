@@ -303,6 +303,10 @@ function fromFaces(values, mask, curve) {
   const floor = curve[curve.length - 1];
   return direction(values.map((v, i) => mask[i] && v > floor ? Math.cos(invert(v, curve) * DEG) : 0));
 }
+const OPPOSITE = [2, 3, 0, 1, 5, 4];
+function sunFromFaces(values, mask, curve) {  // _sun_from_faces: of each pair of opposite faces the brighter
+  return fromFaces(values, mask.map((m, i) => m && values[i] > values[OPPOSITE[i]]), curve);
+}
 function earthFromTps(tps, tc) {  // _earth_from_tps
   let tmin = Infinity, tmax = -Infinity; for (const v of tc) { tmin = Math.min(tmin, v); tmax = Math.max(tmax, v); }
   const blind = tmin + 0.01 * (tmax - tmin);
@@ -327,7 +331,7 @@ function vectorEstimate(d, model, r, altitude, c) {  // attitude.vector.vector_e
   for (const [k, name] of keys) {
     const seen = r[name].map((v) => v > floors[k]);
     const clean = seen.map((v, i) => v && earthless[i]);
-    per[k] = fromFaces(r[name], clean.some((v) => v) ? clean : seen, c[k + "_sun"]);
+    per[k] = sunFromFaces(r[name], clean.some((v) => v) ? clean : seen, c[k + "_sun"]);
   }
   let sun = meanDirection(asVector(per.epd), asVector(per.bpw));
   let heat = [0, 0, 0, 0, 0, 0], earth = [NaN, NaN];
@@ -344,7 +348,7 @@ function vectorEstimate(d, model, r, altitude, c) {  // attitude.vector.vector_e
     }
     for (const [k, name] of keys) {
       const residual = r[name].map((v, i) => v - (earthOnly ? earthOnly[name][i] : 0));
-      per[k] = fromFaces(residual, residual.map((v) => v > floors[k]), c[k + "_sun"]);
+      per[k] = sunFromFaces(residual, residual.map((v) => v > floors[k]), c[k + "_sun"]);
     }
     sun = meanDirection(asVector(per.epd), asVector(per.bpw));
   }

@@ -87,6 +87,64 @@ def test_one_altitude_shares_the_nodes_and_changes_nothing(rng):
     np.testing.assert_allclose(batch, mixed, rtol=1e-6, atol=1e-12)
 
 
+def _responses():
+    return earth.response_table([det.EPD365.angular_response, det.BPW21.angular_response, det.TPS230.angular_response],
+                                size=65536)
+
+
+@pytest.mark.parametrize("altitude", [400.0, 609.0, 1500.0])
+def test_tabulated_cap_integrals_follow_the_quadrature(altitude, rng):
+    table = _responses()
+    cap_table = earth.tabulate_cap_integrals(altitude, table)
+    sun, nadir = random_unit_vectors(rng, 3000), random_unit_vectors(rng, 3000)
+    exact = earth.cap_integrals(sun, nadir, np.full(3000, altitude), table)
+    tabulated = earth.interpolate_cap_integrals(cap_table, sun, nadir)
+    assert tabulated.shape == exact.shape == (3, 2, 3000, 6)
+    for d in range(3):
+        for k in range(2):
+            error = np.abs(tabulated[d, k] - exact[d, k]) / exact[d, k].max()
+            assert error.max() < 1e-3 and np.median(error) < 1e-4, (d, k)
+
+
+def test_tabulated_cap_integrals_are_the_quadrature_on_the_grid(rng):
+    from pilsencube.web.data import face_geometry
+
+    table = _responses()
+    cap_table = earth.tabulate_cap_integrals(700.0, table)
+    # Face 1 at a grid angle from nadir and a grid azimuth from the Sun's, the Sun at a grid angle.
+    n = 200
+    face = rng.choice(cap_table.face_deg, n)
+    sun_angle, azimuth = rng.choice(cap_table.sun_deg, n), rng.choice(cap_table.azimuth_deg, n)
+    sun, nadir = face_geometry(face, sun_angle, azimuth)
+    exact = earth.cap_integrals(sun, nadir, np.full(n, 700.0), table)[:, :, :, 0]
+    tabulated = earth.interpolate_cap_integrals(cap_table, sun, nadir)[:, :, :, 0]
+    assert np.max(np.abs(tabulated - exact)) < 1e-6 * exact.max()
+
+
+def test_tabulated_cap_integrals_edges_and_shapes(rng):
+    table = _responses()
+    cap_table = earth.tabulate_cap_integrals(600.0, table)
+    rho = earth.angular_radius_deg(600.0)
+    assert cap_table.sun_deg[0] <= rho and cap_table.sun_deg[-1] == 180.0
+    assert cap_table.face_deg[-1] == pytest.approx(90.0 + rho) and cap_table.azimuth_deg[-1] == 180.0
+    # The Sun behind the Earth: no visible ground is lit. A face turned from the whole Earth sees none of it.
+    nadir = random_unit_vectors(rng, 50)
+    tilt = np.radians(rng.uniform(0.0, rho - 0.5, 50))[:, None]
+    across = np.cross(nadir, random_unit_vectors(rng, 50))
+    across /= np.linalg.norm(across, axis=-1, keepdims=True)
+    hidden = earth.interpolate_cap_integrals(cap_table, np.cos(tilt) * nadir + np.sin(tilt) * across, nadir)
+    assert np.all(hidden[:, 0] == 0.0) and np.all(np.max(hidden[:, 1], axis=-1) > 0.0)  # the disk is still seen
+    away = earth.interpolate_cap_integrals(cap_table, random_unit_vectors(rng, 1)[0], -FACE_NORMALS[0])
+    assert np.all(away[:, :, 0] == 0.0) and np.all(away[:, 1, 1] > 0.0)
+    # Batch shapes as cap_integrals; one scene.
+    sun, nadir = random_unit_vectors(rng, 6).reshape(2, 3, 3), random_unit_vectors(rng, 6).reshape(2, 3, 3)
+    assert earth.interpolate_cap_integrals(cap_table, sun, nadir).shape == (3, 2, 2, 3, 6)
+    np.testing.assert_allclose(earth.interpolate_cap_integrals(cap_table, sun[1, 2], nadir[1, 2]),
+                               earth.interpolate_cap_integrals(cap_table, sun, nadir)[:, :, 1, 2], rtol=1e-6)
+    with pytest.raises(ValueError, match="steps_deg"):
+        earth.tabulate_cap_integrals(600.0, table, steps_deg=(1.0, 0.0, 5.0, 1.0))
+
+
 def test_albedo_irradiance_uses_the_cap_integral(rng):
     sun, nadir = random_unit_vectors(rng, 20), random_unit_vectors(rng, 20)
     kernel = earth.cap_integrals(sun, nadir, np.full(20, 600.0), earth.response_table([lambda c: c]))[0, 0]

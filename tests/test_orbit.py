@@ -208,6 +208,19 @@ def test_rigid_body_spin_about_a_principal_axis_is_uniform_rotation():
     assert np.max((expected.inv() * motion.rotation).magnitude()) < 1e-10
 
 
+def test_rotations_from_orthonormal_frames_are_scipys():
+    from scipy.spatial.transform import Rotation
+
+    from pilsencube.orbit import _from_orthonormal
+
+    # Random rotations, and each of Shepperd's four branches: half turns about the axes, the identity.
+    rotations = [Rotation.random(500, random_state=5),
+                 Rotation.from_rotvec(np.pi * np.vstack([np.eye(3), np.zeros(3), [0.999, 0.04, 0.0]]))]
+    for r in rotations:
+        got = _from_orthonormal(r.as_matrix())
+        np.testing.assert_allclose(got.as_matrix(), Rotation.from_matrix(r.as_matrix()).as_matrix(), atol=1e-12)
+
+
 def test_pointing_modes():
     o = orbit.CircularOrbit(600.0, 97.8, 30.0, EPOCH)
     t = orbit.time_range(EPOCH, o.period_s, 60.0)

@@ -185,19 +185,38 @@ def test_sun_direct_false_leaves_only_the_earth(rng):
 
 
 @pytest.mark.parametrize("model", MODELS)
-def test_earth_and_total_is_simulate_without_and_with_the_sun(model, rng):
+def test_albedo_is_simulate_without_the_sun(model, rng):
     from pilsencube import scene
 
     n = scene.BLOCK + 7  # across a block boundary
     s = pc.Scene(sun=random_unit_vectors(rng, n), nadir=random_unit_vectors(rng, n), altitude_km=rng.uniform(400, 900, n))
-    earth_only, total = scene.earth_and_total(s, model)
-    for got, want in ((earth_only, pc.simulate(s, model, sun_direct=False)), (total, pc.simulate(s, model))):
-        for name in ("epd_A", "bpw_A", "tps_C"):
-            np.testing.assert_allclose(getattr(got, name), getattr(want, name), rtol=1e-12, atol=1e-25, err_msg=name)
+    want = pc.simulate(s, model, sun_direct=False)
+    for got, name in zip(scene.albedo_A(s, model), ("epd_A", "bpw_A")):
+        np.testing.assert_allclose(got, getattr(want, name), rtol=1e-12, atol=1e-25, err_msg=name)
     with pytest.raises(ValueError, match="scene"):
-        scene.earth_and_total("not a scene")
+        scene.albedo_A("not a scene")
     with pytest.raises(ValueError, match="model"):
-        scene.earth_and_total(s, "sphere")
+        scene.albedo_A(s, "sphere")
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_tps_without_sun_takes_the_suns_share_out_exactly(model, rng):
+    from pilsencube import scene
+
+    s = pc.Scene(sun=random_unit_vectors(rng, 2000), nadir=random_unit_vectors(rng, 2000))
+    total, earth_only = pc.simulate(s, model), pc.simulate(s, model, sun_direct=False)
+    sun = np.where(s.eclipsed[:, None], np.nan, s.sun)  # no Sun in eclipse: nothing to take out
+    got = scene.tps_without_sun_C(total.tps_C, sun, model)
+    assert np.any(got != total.tps_C)
+    # As voltages: below ~50 K the temperature curve is flat and a round trip does not keep temperatures.
+    volts = det.tps_output_for_temperature_V
+    np.testing.assert_allclose(volts(got), volts(earth_only.tps_C), rtol=0, atol=1e-9 * np.ptp(volts(total.tps_C)))
+    np.testing.assert_array_equal(scene.tps_without_sun_C(total.tps_C, np.full(3, np.nan), model), total.tps_C)
+    assert scene.tps_without_sun_C(total.tps_C[0], s.sun[:5], model).shape == (5, 6)
+    with pytest.raises(ValueError, match="shape"):
+        scene.tps_without_sun_C(total.tps_C[:, :3], s.sun, model)
+    with pytest.raises(ValueError, match="model"):
+        scene.tps_without_sun_C(total.tps_C, s.sun, "flat")
 
 
 @pytest.mark.parametrize("model", MODELS)
@@ -224,15 +243,19 @@ def test_detector_signals_are_the_readings_before_the_temperature_curve(model, r
         np.testing.assert_allclose(variants[k], scene.detector_signals(own, model), rtol=1e-12, atol=1e-30)
 
 
-def test_fewer_cap_nodes_are_coarser_but_close(rng):
-    s = pc.Scene(sun=random_unit_vectors(rng, 400), nadir=random_unit_vectors(rng, 400))
-    fine = pc.simulate(s, sun_direct=False)
-    coarse = pc.simulate(s, sun_direct=False, cap_nodes=(3, 8))
-    # Albedo alone: within 1.5 % of the brightest face (median 0.4 %), and not the same numbers.
-    error = np.abs(coarse.bpw_A - fine.bpw_A).max(axis=-1) / fine.bpw_A.max(axis=-1).clip(1e-30)
-    lit = fine.bpw_A.max(axis=-1) > 0.05 * fine.bpw_A.max()
-    assert np.median(error[lit]) < 0.006 and np.percentile(error[lit], 95) < 0.015
-    assert np.any(coarse.bpw_A != fine.bpw_A)
+def test_tabulated_albedo_is_close_to_the_quadrature(rng):
+    from pilsencube import scene
+
+    n = scene.BLOCK + 7
+    s = pc.Scene(sun=random_unit_vectors(rng, n), nadir=random_unit_vectors(rng, n), altitude_km=650.0)
+    for got, want, name in zip(scene.albedo_A(s, tabulated=True), scene.albedo_A(s), ("epd_A", "bpw_A")):
+        # within 1e-3 of the brightest albedo face of the batch, and not the same numbers
+        assert np.max(np.abs(got - want)) < 1e-3 * want.max() and np.any(got != want), name
+    thesis = pc.Scene(sun=s.sun, nadir=s.nadir)
+    np.testing.assert_array_equal(scene.albedo_A(thesis, "thesis", tabulated=True)[0],
+                                  pc.simulate(thesis, "thesis", sun_direct=False).epd_A)
+    with pytest.raises(ValueError, match="one altitude"):
+        scene.albedo_A(pc.Scene(sun=s.sun[:2], nadir=s.nadir[:2], altitude_km=[600.0, 601.0]), tabulated=True)
 
 
 def test_face_sweep_geometry():

@@ -295,10 +295,16 @@ def thesis_tps_temperature_C(earth_angle_deg, sun_angle_deg=None):
     angles, curve = script_d4_curve_C()
     theta = np.asarray(earth_angle_deg, dtype=float)
     temperature = np.interp(theta, angles, curve)
-    if sun_angle_deg is not None:
-        sun = np.nan_to_num(thesis_tps_sensitivity(np.asarray(sun_angle_deg, dtype=float)))
-        temperature = temperature + (td.D3_SUN_K - td.SCRIPT_SPACE_K) * sun / (1 + _d3_space_weight())
-    return temperature
+    return temperature if sun_angle_deg is None else temperature + thesis_tps_sun_K(sun_angle_deg)
+
+
+def thesis_tps_sun_K(sun_angle_deg):
+    """What the Sun adds to the thesis's TPS temperature (eq. 3.3 with D.3's weighting), K; 0 for NaN.
+
+    ``(5780 K - 3 K) * s(angle) / (1 + sum of D.3's space weights)``, whatever the Earth gives.
+    """
+    sun = np.nan_to_num(thesis_tps_sensitivity(np.asarray(sun_angle_deg, dtype=float)))
+    return (td.D3_SUN_K - td.SCRIPT_SPACE_K) * sun / (1 + _d3_space_weight())
 
 
 # ---------------------------------------------------------------- thermopile: radiometric model

@@ -217,6 +217,20 @@ def response_table(angular_responses, size=2048):
     return table
 
 
+def _nearest_responses(table, local, normals_local):
+    """The table row nearest each node's incidence cosine on each normal: (..., M, F, D).
+
+    ``local`` (..., M, 3) nodes and ``normals_local`` (..., 3, F) normals, both in the cap's frame.
+    float32, done in place: the index needs 1 part in the table's size, and memory traffic is most of
+    the cost.
+    """
+    size = table.shape[0] - 1
+    scaled = local.astype(np.float32) @ (normals_local * size).astype(np.float32)
+    np.maximum(scaled, 0.0, out=scaled)
+    scaled += 0.5
+    return np.take(table, scaled.astype(np.int32), axis=0)
+
+
 def face_kernels(cap, table, radiance_weights):
     """Integrate weighted radiance over the cap against each face's angular response.
 
@@ -234,17 +248,10 @@ def face_kernels(cap, table, radiance_weights):
         ``sum_nodes w_sr * weight * g(n_face . d)``, sr. With g = cos and weight 1 this is pi times
         the plate-to-sphere view factor.
     """
-    size = table.shape[0] - 1
     batch, nodes = cap.weights_sr.shape[:-1], cap.weights_sr.shape[-1]
     weights = np.stack([cap.weights_sr * rw for rw in radiance_weights], axis=-2).astype(np.float32)
-    # Nearest table row of every node's incidence cosine on every face, done in place; the face
-    # normals are folded into the frame first, so the nodes are multiplied once.
-    # float32: the index needs 1 part in 2048, and half the memory traffic is most of the cost.
-    scaled = cap.local.astype(np.float32) @ (cap.basis @ (FACE_NORMALS.T * size)).astype(np.float32)  # (..., M, 6)
-    np.maximum(scaled, 0.0, out=scaled)
-    scaled += 0.5
-    index = scaled.astype(np.int32)
-    response = np.take(table, index, axis=0)  # (..., M, 6, D)
+    # The face normals are folded into the frame first, so the nodes are multiplied once.
+    response = _nearest_responses(table, cap.local, cap.basis @ FACE_NORMALS.T)  # (..., M, 6, D)
     sums = weights @ response.reshape(batch + (nodes, 6 * table.shape[1]))  # (..., W, 6 * D)
     sums = sums.reshape(batch + (weights.shape[-2], 6, table.shape[1])).astype(float)
     return np.moveaxis(sums, [-1, -3], [0, 1])
@@ -278,6 +285,164 @@ def cap_integrals(sun, nadir, altitude_km, table, nodes=CAP_NODES):
     """
     cap = cap_quadrature(sun, nadir, altitude_km, *nodes)
     return face_kernels(cap, table, [np.clip(cap.cos_solar_zenith, 0.0, None), np.ones_like(cap.weights_sr)])
+
+
+#: Grid steps of :func:`tabulate_cap_integrals`, deg: the Sun's angle from nadir, the face's angle from
+#: nadir, the face normal's azimuth about nadir from the Sun's, and that azimuth again for the Earth's
+#: disk (finer: the quadrature's 16 azimuth nodes leave a ripple with a 22.5-deg period in it). Linear
+#: interpolation on it stays within 1e-3 of each kernel's peak of the quadrature it tabulates.
+CAP_TABLE_STEPS_DEG = (1.0, 1.0, 5.0, 1.0)
+
+
+@dataclass(frozen=True)
+class CapIntegralTable:
+    """:func:`cap_integrals` at one altitude, tabulated over the geometry it depends on.
+
+    Attributes
+    ----------
+    altitude_km : float
+    sun_deg, face_deg, azimuth_deg, view_azimuth_deg : ndarray
+        The grid: the Sun's angle from nadir (from just below the Earth's angular radius, where the
+        visible ground starts to be lit, to 180), the face normal's angle from nadir (0 to 90 deg + rho,
+        where the Earth sets) and its azimuth about nadir from the Sun's (0-180: mirror symmetry), for
+        the albedo and for the Earth's disk.
+    albedo : ndarray of float32, shape (n_sun, n_face, n_azimuth, D)
+        ``cap_integrals(...)[:, 0]``, sr.
+    earth_view : ndarray of float32, shape (n_face, n_view_azimuth, D)
+        ``cap_integrals(...)[:, 1]`` (no Sun in it), sr.
+    """
+
+    altitude_km: float
+    sun_deg: np.ndarray
+    face_deg: np.ndarray
+    azimuth_deg: np.ndarray
+    view_azimuth_deg: np.ndarray
+    albedo: np.ndarray
+    earth_view: np.ndarray
+
+
+def _grid(start, stop, step):
+    return np.linspace(start, stop, int(np.ceil((stop - start) / step - 1e-9)) + 1)
+
+
+def tabulate_cap_integrals(altitude_km, table, nodes=CAP_NODES, steps_deg=CAP_TABLE_STEPS_DEG):
+    """Tabulate :func:`cap_integrals` at one altitude for :func:`interpolate_cap_integrals`.
+
+    The kernels of a face depend on three angles only (see :class:`CapIntegralTable`), and with one
+    altitude the quadrature's nodes are the same in every scene's cap frame: the table is one lookup of
+    every node against every grid normal and one weighted sum per Sun angle (~20 ms for the default
+    grid). Its values are the quadrature's at the grid points.
+
+    Parameters
+    ----------
+    altitude_km : float
+    table : ndarray, shape (K + 1, D)
+        Angular responses (:func:`response_table`).
+    nodes : (int, int)
+        The quadrature tabulated (:data:`CAP_NODES`).
+    steps_deg : (float, float, float, float)
+        Grid steps (:data:`CAP_TABLE_STEPS_DEG`).
+
+    Returns
+    -------
+    CapIntegralTable
+    """
+    altitude_km = float(altitude_km)
+    steps = np.asarray(steps_deg, dtype=float)
+    if steps.shape != (4,) or not np.all(np.isfinite(steps) & (steps > 0)):
+        raise ValueError(f"steps_deg must be four positive angles, got {steps_deg!r}")
+    rho = angular_radius_deg(altitude_km)
+    sun_deg = _grid(np.floor(rho / steps[0]) * steps[0], 180.0, steps[0])
+    face_deg = _grid(0.0, 90.0 + rho, steps[1])
+    azimuth_deg, view_azimuth_deg = _grid(0.0, 180.0, steps[2]), _grid(0.0, 180.0, steps[3])
+    # Nadir +Z and the Sun in the x-z plane: the cap's frame is (x, -y, z) for every Sun angle.
+    s = np.radians(sun_deg)
+    sun = np.stack([np.sin(s), np.zeros_like(s), np.cos(s)], axis=-1)
+    cap = cap_quadrature(sun, np.array([0.0, 0.0, 1.0]), np.full(s.shape, altitude_km), *nodes)
+    weights = cap.weights_sr[0]
+
+    def responses(azimuths):  # every node against every grid normal: (M, faces * azimuths * D)
+        f, a = np.meshgrid(np.radians(face_deg), np.radians(azimuths), indexing="ij")
+        normals = np.stack([np.sin(f) * np.cos(a), np.sin(f) * np.sin(a), np.cos(f)])  # in the cap's frame
+        return _nearest_responses(table, cap.local, normals.reshape(3, -1)).reshape(weights.size, -1).astype(float)
+
+    albedo = (weights * np.clip(cap.cos_solar_zenith, 0.0, None)) @ responses(azimuth_deg)
+    view = weights @ responses(view_azimuth_deg)
+    return CapIntegralTable(altitude_km, sun_deg, face_deg, azimuth_deg, view_azimuth_deg,
+                            albedo.reshape(sun_deg.shape + face_deg.shape + azimuth_deg.shape + table.shape[1:]).astype(np.float32),
+                            view.reshape(face_deg.shape + view_azimuth_deg.shape + table.shape[1:]).astype(np.float32))
+
+
+def _cells(values, grid):
+    """Lower grid index and fraction of ``values`` on a uniform ``grid`` (clamped to its ends)."""
+    position = np.clip((values - grid[0]) / (grid[1] - grid[0]), 0.0, grid.size - 1)
+    index = np.minimum(position.astype(np.int32), grid.size - 2)
+    return index, (position - index).astype(np.float32)
+
+
+def _table_geometry(cap_table, sun, nadir):
+    """Each face's cells in the table: the Sun's (index, fraction) (..., 1), the face's (..., 6) and
+    its azimuth (deg, (..., 6))."""
+    sun, nadir = np.broadcast_arrays(np.asarray(sun, float), np.asarray(nadir, float))
+    cos_sun = np.sum(sun * nadir, axis=-1, keepdims=True)
+    across = sun - cos_sun * nadir  # the Sun's azimuth about nadir; any perpendicular where it has none
+    norm = np.linalg.norm(across, axis=-1, keepdims=True)
+    fallback = np.eye(3)[np.argmin(np.abs(nadir), axis=-1)]
+    fallback -= np.sum(fallback * nadir, axis=-1, keepdims=True) * nadir
+    across = np.where(norm > 1e-9, across / np.where(norm > 1e-9, norm, 1.0),
+                      fallback / np.linalg.norm(fallback, axis=-1, keepdims=True))
+    x, y, z = across @ FACE_NORMALS.T, np.cross(nadir, across) @ FACE_NORMALS.T, nadir @ FACE_NORMALS.T
+    return (_cells(np.degrees(np.arccos(np.clip(cos_sun, -1.0, 1.0))), cap_table.sun_deg),
+            _cells(np.degrees(np.arccos(np.clip(z, -1.0, 1.0))), cap_table.face_deg),
+            np.degrees(np.abs(np.arctan2(y, x))))
+
+
+def _corners(face, azimuth, grid):
+    """The four (face, azimuth) corners of each face's cell: flat indices and weights, (..., 6, 4)."""
+    (j, fj), (k, fk) = face, _cells(azimuth, grid)
+    wj, wk = np.stack([1 - fj, fj], axis=-1), np.stack([1 - fk, fk], axis=-1)
+    index = (j * grid.size + k)[..., None] + np.array([0, 1, grid.size, grid.size + 1], dtype=np.int32)
+    return index, (wj[..., :, None] * wk[..., None, :]).reshape(wj.shape[:-1] + (4,))
+
+
+def _interpolated_albedo(t, geometry):
+    (i, fi), face, azimuth = geometry
+    index, w = _corners(face, azimuth, t.azimuth_deg)
+    plane = t.face_deg.size * t.azimuth_deg.size
+    low = (i * plane)[..., None] + index  # i, fi: (..., 1), one per scene
+    fi = fi[..., None]
+    # np.take: several times faster than fancy indexing here.
+    values = np.take(t.albedo.reshape(-1, t.albedo.shape[-1]), np.concatenate([low, low + plane], axis=-1), axis=0)
+    return np.moveaxis(np.einsum("...c,...cd->...d", np.concatenate([w * (1 - fi), w * fi], axis=-1), values), -1, 0)
+
+
+def interpolate_albedo_kernel(cap_table, sun, nadir):
+    """The albedo kernel alone, ``interpolate_cap_integrals(...)[:, 0]``: (D, ..., 6), sr, float32."""
+    return _interpolated_albedo(cap_table, _table_geometry(cap_table, sun, nadir))
+
+
+def interpolate_cap_integrals(cap_table, sun, nadir):
+    """:func:`cap_integrals` from a :class:`CapIntegralTable`, linear in its three angles.
+
+    At the table's altitude, within 1e-3 of each kernel's peak of the quadrature (checked in the tests
+    over random scenes), for a sixth of its cost: estimators that predict the Earth's share many times.
+
+    Parameters
+    ----------
+    cap_table : CapIntegralTable
+    sun, nadir : ndarray, shape (..., 3)
+        Unit vectors.
+
+    Returns
+    -------
+    ndarray, shape (D, 2, ..., 6)
+        As :func:`cap_integrals`.
+    """
+    geometry = _table_geometry(cap_table, sun, nadir)
+    index, w = _corners(geometry[1], geometry[2], cap_table.view_azimuth_deg)
+    view = np.einsum("...c,...cd->...d", w, np.take(cap_table.earth_view.reshape(-1, cap_table.earth_view.shape[-1]),
+                                                      index, axis=0))
+    return np.stack([_interpolated_albedo(cap_table, geometry), np.moveaxis(view, -1, 0)], axis=1).astype(float)
 
 
 @lru_cache(maxsize=1)

@@ -27,7 +27,7 @@ from scipy.integrate import solve_ivp
 from scipy.spatial.transform import Rotation
 
 from .constants import ASTRONOMICAL_UNIT_M, EARTH_ALBEDO, EARTH_RADIUS_M, EARTH_TEMPERATURE_K, SUN_RADIUS_M
-from .geometry import as_float_array, as_unit_vectors
+from .geometry import as_float_array
 from .scene import Scene
 
 #: The Earth's gravitational parameter GM, m^3/s^2 (IERS Conventions 2010, TT-compatible value).
@@ -593,12 +593,31 @@ def rigid_body_motion(t, omega0_rad_s, initial=None, inertia_kg_m2=CUBE_INERTIA_
     return RigidBodyMotion(times, Rotation.from_quat(y[:, 3:]), y[:, :3], inertia)
 
 
+def _from_orthonormal(matrices):
+    """Rotations from proper orthonormal matrices (N, 3, 3), by Shepperd's method (as scipy's from_matrix).
+
+    The frames built here are orthonormal by construction: ``Rotation.from_matrix`` would spend 20
+    times the conversion checking it (scipy < 1.17 cannot be told not to).
+    """
+    m = np.asarray(matrices, dtype=float).reshape(-1, 3, 3)
+    trace = np.trace(m, axis1=-2, axis2=-1)
+    # The four candidate quaternions (x, y, z, w), each accurate where its own component is largest.
+    candidates = np.stack([
+        np.stack([1 + 2 * m[:, 0, 0] - trace, m[:, 1, 0] + m[:, 0, 1], m[:, 2, 0] + m[:, 0, 2], m[:, 2, 1] - m[:, 1, 2]], -1),
+        np.stack([m[:, 1, 0] + m[:, 0, 1], 1 + 2 * m[:, 1, 1] - trace, m[:, 2, 1] + m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0]], -1),
+        np.stack([m[:, 2, 0] + m[:, 0, 2], m[:, 2, 1] + m[:, 1, 2], 1 + 2 * m[:, 2, 2] - trace, m[:, 1, 0] - m[:, 0, 1]], -1),
+        np.stack([m[:, 2, 1] - m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0], m[:, 1, 0] - m[:, 0, 1], 1 + trace], -1),
+    ], axis=1)
+    best = np.argmax(np.stack([m[:, 0, 0], m[:, 1, 1], m[:, 2, 2], trace], -1), axis=-1)
+    return Rotation.from_quat(candidates[np.arange(len(m)), best])
+
+
 def _frames(x_axis, z_hint):
     """Rotations whose body X is ``x_axis`` and body Z is ``z_hint`` made perpendicular to it."""
     z = z_hint - np.sum(z_hint * x_axis, -1, keepdims=True) * x_axis
     z /= np.linalg.norm(z, axis=-1, keepdims=True)
     y = np.cross(z, x_axis)
-    return Rotation.from_matrix(np.stack([x_axis, y, z], axis=-1))  # columns: body axes in GCRS
+    return _from_orthonormal(np.stack([x_axis, y, z], axis=-1))  # columns: body axes in GCRS
 
 
 def nadir_pointing(orbit, t):
@@ -612,7 +631,7 @@ def nadir_pointing(orbit, t):
     up = r / np.linalg.norm(r, axis=-1, keepdims=True)
     along = v - np.sum(v * up, -1, keepdims=True) * up
     along /= np.linalg.norm(along, axis=-1, keepdims=True)
-    return Rotation.from_matrix(np.stack([along, np.cross(up, along), up], axis=-1).reshape(-1, 3, 3))
+    return _from_orthonormal(np.stack([along, np.cross(up, along), up], axis=-1))
 
 
 def sun_pointing(orbit, t):
@@ -695,7 +714,7 @@ def _rotation_with_nan(matrices, valid):
     """Rotations from (N, 3, 3) matrices; NaN quaternions where ``valid`` is False (undetermined)."""
     quat = np.full(matrices.shape[:-2] + (4,), np.nan)
     if np.any(valid):
-        quat[valid] = Rotation.from_matrix(matrices[valid]).as_quat()
+        quat[valid] = _from_orthonormal(matrices[valid]).as_quat()
     # normalize=False keeps the NaN rows: apply, as_quat, as_matrix, as_rotvec and magnitude give NaN there.
     return Rotation(quat, normalize=False)
 

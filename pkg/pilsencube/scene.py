@@ -13,7 +13,8 @@ import numpy as np
 from . import detectors as det
 from .constants import (DEFAULT_ALTITUDE_KM, EARTH_ALBEDO, EARTH_TEMPERATURE_K, MAX_ALTITUDE_KM, SPACE_TEMPERATURE_K,
                         ZERO_CELSIUS_K)
-from .earth import CAP_NODES, cap_integrals, in_eclipse, plate_sphere_view_factor, response_table
+from .earth import (cap_integrals, in_eclipse, interpolate_albedo_kernel, plate_sphere_view_factor,
+                    response_table, tabulate_cap_integrals)
 from .geometry import FACE_NORMALS, as_float_array, as_unit_vectors
 from .spectra import am0_spectrum
 
@@ -25,6 +26,8 @@ FACE_SWEEP_SOURCES = ("sun", "albedo", "earth")
 RESPONSE_TABLE_SIZE = 65536
 #: Scenes per block inside ``simulate(model="physical")``: bounds memory, not a loop over samples.
 BLOCK = 1024
+#: The same for the tabulated albedo (:func:`albedo_A`), which needs ~20 times less memory per scene.
+TABLE_BLOCK = 16384
 
 
 @dataclass(frozen=True)
@@ -149,7 +152,7 @@ class Readings:
         return self.epd_A.shape[:-1]
 
 
-def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True, cap_nodes=CAP_NODES):
+def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True):
     """The 18 detector readings of every scene of a batch.
 
     Parameters
@@ -178,9 +181,6 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True, cap
     sun_direct : bool
         ``False`` leaves the Sun's direct light out (every detector): what the Earth alone gives, e.g.
         to predict and remove albedo (:func:`earth_and_total` gives both from one quadrature).
-    cap_nodes : (int, int)
-        The physical model's cap quadrature (:func:`pilsencube.earth.cap_integrals`): nodes in cos(eta)
-        and in azimuth. Fewer nodes are faster and coarser, for an estimator's early iterations.
 
     Returns
     -------
@@ -196,8 +196,7 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True, cap
     if model == "thesis":
         ideal = _simulate_thesis(scene, sun_direct)
     else:
-        (ideal,) = _blocked(scene, lambda block: _simulate_physical(block, ("total" if sun_direct else "earth",),
-                                                                     cap_nodes))
+        (ideal,) = _blocked(scene, lambda block: _simulate_physical(block, ("total" if sun_direct else "earth",)))
     if noise is None:
         return ideal
     if int(np.prod(scene.shape)) <= BLOCK:
@@ -210,27 +209,92 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True, cap
                        for name in READING_FIELDS}, model=model)
 
 
-def earth_and_total(scene, model="physical", cap_nodes=CAP_NODES):
-    """What the Earth alone gives and what every source gives, from one cap quadrature.
+def tps_without_sun_C(tps_C, sun, model="physical"):
+    """The thermopiles' readings with the Sun's direct light taken out: what the Earth alone gives, deg C.
 
-    The same as ``simulate(scene, model, sun_direct=False)`` and ``simulate(scene, model)``, at the cost
-    of one call: for estimators that predict the Earth's share of the readings (albedo, and the Sun's
-    heat on the thermopiles as the difference of the two).
+    In both forward models the Sun's share of a thermopile depends on its angle to the face alone,
+    whatever the Earth adds: in the physical model a radiance, ``E_band g(cos) / Omega_w`` added to the
+    face's weighted radiance (taken out here of the radiance the reading stands for); in the thesis's,
+    D.3's term added to the temperature (:func:`pilsencube.detectors.thesis_tps_sun_K`). So it comes out
+    exactly, with no model of the Earth: an estimator needs only its Sun direction.
+
+    Parameters
+    ----------
+    tps_C : array_like, shape (..., 6)
+        Thermopile readings (apparent temperatures), deg C.
+    sun : array_like, shape (..., 3)
+        Unit vectors to the Sun in the body frame; a row of NaN: no Sun (readings returned as they are).
+    model : {"physical", "thesis"}
 
     Returns
     -------
-    earth_only, total : Readings
+    ndarray, shape broadcast of ``tps_C`` and ``sun``'s batch + (6,)
+    """
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    tps = as_float_array(tps_C, "tps_C")
+    sun = np.asarray(sun, dtype=float)
+    if tps.shape[-1:] != (6,) or sun.shape[-1:] != (3,):
+        raise ValueError(f"tps_C must have shape (..., 6) and sun (..., 3), got {tps.shape} and {sun.shape}")
+    cos_sun = np.nan_to_num(sun @ FACE_NORMALS.T, nan=-1.0)  # no Sun: behind every face
+    if model == "thesis":
+        return tps - det.thesis_tps_sun_K(np.degrees(np.arccos(np.clip(cos_sun, -1.0, 1.0))))
+    out = np.array(np.broadcast_to(tps, np.broadcast_shapes(tps.shape, cos_sun.shape)))
+    lit = np.broadcast_to(cos_sun > 0.0, out.shape)  # the faces the Sun reaches; the others keep their readings
+    sun_V = det.tps_calibration()["volts_per_radiance"] * _sun_tps_radiance(np.broadcast_to(cos_sun, out.shape)[lit])
+    out[lit] = det.tps_apparent_temperature_C(det.tps_output_for_temperature_V(out[lit]) - sun_V)
+    return out
+
+
+def _sun_tps_radiance(cos_sun):
+    """The Sun's share of a thermopile's weighted band radiance, W m^-2 sr^-1 (0 behind the face)."""
+    return _solar_band_responses()["tps"] * det.TPS230.angular_response(cos_sun) / det.tps_weighted_solid_angle_sr()
+
+
+def albedo_A(scene, model="physical", tabulated=False):
+    """The photodiodes' currents from the Earth alone, its albedo: what an estimator subtracts, A.
+
+    The photodiodes of ``simulate(scene, model, sun_direct=False)``, without the thermopiles' work.
+
+    Parameters
+    ----------
+    scene : Scene
+    model : {"physical", "thesis"}
+    tabulated : bool
+        Physical model: the albedo kernel interpolated in a table of the cap integrals at the batch's
+        altitude (:func:`pilsencube.earth.interpolate_albedo_kernel`; built once per altitude and kept)
+        instead of the quadrature: within 1e-3 of the brightest face, for a sixth of its cost. The batch
+        must have one altitude.
+
+    Returns
+    -------
+    epd_A, bpw_A : ndarray, shape ``scene.shape + (6,)``
     """
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a pilsencube.Scene, got {type(scene).__name__}")
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, got {model!r}")
     if model == "thesis":
-        return _simulate_thesis(scene, False), _simulate_thesis(scene, True)
-    return _blocked(scene, lambda block: _simulate_physical(block, ("earth", "total"), cap_nodes))
+        r = _simulate_thesis(scene, False)
+        return r.epd_A, r.bpw_A
+    if not tabulated:
+        (r,) = _blocked(scene, lambda block: _simulate_physical(block, ("earth",)))
+        return r.epd_A, r.bpw_A
+    altitude_km = scene.altitude_km.flat[0] if scene.altitude_km.size else DEFAULT_ALTITUDE_KM
+    if np.any(scene.altitude_km != altitude_km):
+        raise ValueError("tabulated=True needs one altitude for the whole batch")
+    cap_table, sun_band = _photodiode_cap_table(float(altitude_km)), _solar_band_responses()
+
+    def currents(block):
+        kernel = interpolate_albedo_kernel(cap_table, block.sun, block.nadir)
+        scale = np.asarray(block.albedo)[..., None] / np.pi
+        return tuple(d.area_m2 * sun_band[key] * scale * kernel[i] for i, (key, d) in enumerate(
+            (("epd", det.EPD365), ("bpw", det.BPW21))))
+
+    return _blocked(scene, currents, block=TABLE_BLOCK)
 
 
-def detector_signals(scene, model="physical", cap_nodes=CAP_NODES, earths=None):
+def detector_signals(scene, model="physical", earths=None):
     """What the 18 detectors put out, before any electronics: photocurrents (A) and thermopile output (V).
 
     ``simulate``'s ideal readings with the thermopile left as its output voltage
@@ -243,8 +307,6 @@ def detector_signals(scene, model="physical", cap_nodes=CAP_NODES, earths=None):
     ----------
     scene : Scene
     model : {"physical", "thesis"}
-    cap_nodes : (int, int)
-        As for :func:`simulate`.
     earths : (albedo, earth_temperature_K), optional
         Arrays of shape (V,) + scene.shape: the same geometry seen with V other Earths, from one cap
         quadrature (the thesis model ignores them). The result gets that leading axis.
@@ -267,7 +329,7 @@ def detector_signals(scene, model="physical", cap_nodes=CAP_NODES, earths=None):
 
     def stacked(block, *variants):
         earth = dict(zip(("albedo", "earth_temperature_K"), variants))
-        ((epd, bpw, radiance),) = _physical_outputs(block, ("total",), cap_nodes, **earth)
+        ((epd, bpw, radiance),) = _physical_outputs(block, ("total",), **earth)
         return (np.concatenate(np.broadcast_arrays(epd, bpw, det.tps_output_V(radiance)), axis=-1),)
 
     return _blocked(scene, stacked, () if earths is None else earths)[0]
@@ -316,24 +378,26 @@ def face_sweep(angle_deg, source="sun", model="physical", altitude_km=DEFAULT_AL
     return simulate(scene, model=model, sun_direct=source != "albedo")
 
 
-def _slice(flat, start):
-    return Scene._trusted(**{f.name: getattr(flat, f.name)[start:start + BLOCK] for f in fields(flat)})
+def _slice(flat, start, size):
+    return Scene._trusted(**{f.name: getattr(flat, f.name)[start:start + size] for f in fields(flat)})
 
 
-def _blocked(scene, compute, extras=()):
+def _blocked(scene, compute, extras=(), block=None):
     """``compute`` (a Scene -> tuple of Readings or arrays) applied block by block: bounded memory, same result.
 
     ``extras``: arrays of shape (V,) + scene.shape, sliced with the scenes and passed on as
-    ``compute(block, *extra_blocks)``; the results' leading axes come before the batch's.
+    ``compute(block, *extra_blocks)``; the results' leading axes come before the batch's. ``block``:
+    scenes per block (default :data:`BLOCK`).
     """
-    if int(np.prod(scene.shape)) <= BLOCK:
+    block = block or BLOCK
+    if int(np.prod(scene.shape)) <= block:
         return compute(scene, *extras)
     size = int(np.prod(scene.shape))
     flat = Scene._trusted(**{f.name: getattr(scene, f.name).reshape((size,) + getattr(scene, f.name).shape[len(scene.shape):])
                              for f in fields(scene)})
     extras = [np.reshape(e, (len(e), size)) for e in extras]
-    parts = [compute(_slice(flat, start), *(e[:, start:start + BLOCK] for e in extras))
-             for start in range(0, size, BLOCK)]
+    parts = [compute(_slice(flat, start, block), *(e[:, start:start + block] for e in extras))
+             for start in range(0, size, block)]
     return tuple(_joined([p[k] for p in parts], scene.shape) for k in range(len(parts[0])))
 
 
@@ -377,13 +441,19 @@ def _response_table():
     return response_table(responses, size=RESPONSE_TABLE_SIZE)
 
 
-def _simulate_physical(scene, parts=("total",), cap_nodes=CAP_NODES):
+@lru_cache(maxsize=8)
+def _photodiode_cap_table(altitude_km):
+    """The cap integrals of the two photodiodes' responses, tabulated at one altitude (for :func:`albedo_A`)."""
+    return tabulate_cap_integrals(altitude_km, _response_table()[:, :2])
+
+
+def _simulate_physical(scene, parts=("total",)):
     """Physical readings for each of ``parts``: "earth" (no direct Sun) or "total", one cap quadrature."""
     return tuple(Readings(epd_A=epd, bpw_A=bpw, tps_C=det.tps_apparent_temperature_C(det.tps_output_V(radiance)),
-                          model="physical") for epd, bpw, radiance in _physical_outputs(scene, parts, cap_nodes))
+                          model="physical") for epd, bpw, radiance in _physical_outputs(scene, parts))
 
 
-def _physical_outputs(scene, parts, cap_nodes, albedo=None, earth_temperature_K=None):
+def _physical_outputs(scene, parts, albedo=None, earth_temperature_K=None):
     """(EPD A, BPW A, TPS weighted band radiance W m^-2 sr^-1) for each of ``parts``, one cap quadrature.
 
     ``albedo``, ``earth_temperature_K``: instead of the scene's, arrays of shape (V,) + scene.shape
@@ -395,7 +465,7 @@ def _physical_outputs(scene, parts, cap_nodes, albedo=None, earth_temperature_K=
     sunlit = ~scene.eclipsed[..., None]
     cos_sun = scene.sun @ FACE_NORMALS.T
     # (detector, [albedo, Earth view], ..., 6): Lambertian albedo radiance a E cos(sz) / pi per node.
-    kernels = cap_integrals(scene.sun, scene.nadir, scene.altitude_km, _response_table(), cap_nodes)
+    kernels = cap_integrals(scene.sun, scene.nadir, scene.altitude_km, _response_table())
     albedo_over_pi = np.asarray(albedo)[..., None] / np.pi
     earth = {key: d.area_m2 * sun_band[key] * albedo_over_pi * kernels[i, 0]
              for i, (key, d) in enumerate((("epd", det.EPD365), ("bpw", det.BPW21)))}
@@ -411,5 +481,5 @@ def _physical_outputs(scene, parts, cap_nodes, albedo=None, earth_temperature_K=
             continue
         currents = [earth[key] + d.area_m2 * sun_band[key] * sunlit * d.angular_response(cos_sun)
                     for key, d in (("epd", det.EPD365), ("bpw", det.BPW21))]
-        out.append((*currents, earth_radiance + sun_band["tps"] * sunlit * det.TPS230.angular_response(cos_sun) / omega))
+        out.append((*currents, earth_radiance + sunlit * _sun_tps_radiance(cos_sun)))
     return out

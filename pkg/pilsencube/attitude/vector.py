@@ -2,43 +2,44 @@
 
 For a direction d and the axis-aligned faces, cos(theta_1) - cos(theta_3) = 2 d_x and so on; with only
 one face of each pair lit the other contributes 0 (d_x = cos(theta_1) when face 3 is dark). Each face's
-cos(theta) comes from inverting the model's reading-vs-angle curve (no 5 deg bins).
+cos(theta) comes from inverting the model's reading-vs-angle curve (no 5 deg bins; linear in cos(theta)
+between its 1-deg points).
 
 The Earth comes from the six TPS readings inverted on the apparent-temperature-vs-nadir-angle curve over
-0-180 deg, less the heat the forward model predicts from the current Sun estimate. The Sun uses every
-face: the albedo the forward model predicts for the estimated Earth (and Sun, for the physical model's
-phase) is subtracted from each photodiode reading, and the remainder is the Sun's. The first Sun guess
-uses only the faces that cannot see the Earth, so no albedo pulls it towards the day side of the Earth;
-then three passes refine both. Of each pair of opposite faces only the brighter counts for the Sun, which
-lights at most one of them. The thesis instead discards every face that sees the Earth, which leaves
-the Sun undetermined or wrong whenever the two share a face.
+0-180 deg, once the current Sun's heat is taken out of them (exactly: the Sun's share of a thermopile
+depends on its angle alone). The Sun uses every face: the albedo the forward model predicts for the
+estimated Earth and Sun is subtracted from each photodiode reading, and the remainder is the Sun's. Of
+each pair of opposite faces only the brighter counts for the Sun, which lights at most one of them:
+the albedo the prediction misses on the other would otherwise tilt it. The passes repeat until the Sun
+moves less than :data:`TOLERANCE_RAD`. The thesis instead discards every face that sees the Earth, which
+leaves the Sun undetermined or wrong whenever the two share a face.
 """
 import numpy as np
 
 from ..constants import DEFAULT_ALTITUDE_KM, EARTH_ALBEDO, EARTH_TEMPERATURE_K
-from ..earth import CAP_NODES, angular_radius_rad
-from ..geometry import FACE_NORMALS, wrap_azimuth_deg
+from ..geometry import wrap_azimuth_deg
 from ..quantize import model_curves
-from ..scene import Scene, earth_and_total
+from ..scene import Scene, albedo_A, tps_without_sun_C
 from .common import Estimate, combine, face_split
 
-#: The cap quadrature of every pass but the last: a third of the cost, within ~0.4 % of the brightest face;
-#: the last pass uses the forward model's own (:data:`pilsencube.earth.CAP_NODES`).
-COARSE_CAP_NODES = (3, 8)
+#: A pass that moves the Sun less than this ends a scene's refinement, rad (0.01 deg).
+TOLERANCE_RAD = np.radians(1e-2)
 #: The face opposite each face (1-3, 2-4, 5-6, zero-based).
 OPPOSITE_FACE = np.array([2, 3, 0, 1, 5, 4])
 
 
-def _invert(values, angle_deg, curve):
-    """Angle (deg) at which a decreasing ``curve`` takes ``values`` (clipped to the curve's ends)."""
-    curve = np.minimum.accumulate(np.asarray(curve, dtype=float))
-    return np.interp(-np.asarray(values, dtype=float), -curve, angle_deg)
+def _cosines(values, curve):
+    """cos(angle) at which a decreasing (angle_deg, reading) ``curve`` takes ``values``: linear in the
+    cosine between the curve's points, clipped to its ends."""
+    angle_deg, reading = curve
+    reading = np.minimum.accumulate(np.asarray(reading, dtype=float))
+    return np.interp(-np.asarray(values, dtype=float), -reading, np.cos(np.radians(angle_deg)))
 
 
 def _direction(cosines):
     """Unit vector from the six faces' cosines (opposite faces differenced), NaN where all are 0."""
-    d = np.stack([cosines[..., 0] - cosines[..., 2], cosines[..., 1] - cosines[..., 3], cosines[..., 4] - cosines[..., 5]], -1)
-    norm = np.linalg.norm(d, axis=-1, keepdims=True)
+    d = cosines[..., [0, 1, 4]] - cosines[..., [2, 3, 5]]
+    norm = np.sqrt(np.einsum("...i,...i->...", d, d))[..., None]
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(norm > 0, d / norm, np.nan)
 
@@ -50,10 +51,8 @@ def _azel(d):
 
 
 def _from_faces(values, mask, curve):
-    angle_deg, c = curve
-    lit = mask & (np.asarray(values) > c[-1])
-    cosines = np.where(lit, np.cos(np.radians(_invert(values, angle_deg, c))), 0.0)
-    return _direction(cosines)
+    lit = mask & (np.asarray(values) > curve[1][-1])
+    return _direction(np.where(lit, _cosines(values, curve), 0.0))
 
 
 def _sun_from_faces(values, mask, curve):
@@ -72,8 +71,7 @@ def _earth_from_tps(tps, curves):
     angle_deg, tcurve = curves["tps"]
     # Below 1 % of the curve's span above its floor a face sees no Earth: put it at the angle where that begins.
     blind = tcurve.min() + 0.01 * (tcurve.max() - tcurve.min())
-    theta = np.where(tps > blind, _invert(tps, angle_deg, tcurve), angle_deg[np.argmax(tcurve <= blind)])
-    return _direction(np.cos(np.radians(theta)))
+    return _direction(np.where(tps > blind, _cosines(tps, curves["tps"]), np.cos(np.radians(angle_deg[np.argmax(tcurve <= blind)]))))
 
 
 def _mean_direction(a, b):
@@ -85,57 +83,49 @@ def _mean_direction(a, b):
 
 
 def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, albedo=EARTH_ALBEDO,
-                    earth_temperature_K=EARTH_TEMPERATURE_K, passes=3):
+                    earth_temperature_K=EARTH_TEMPERATURE_K, passes=4):
     """See :func:`pilsencube.estimate` (method="vector"); the assumed scene's values are scalars here.
 
-    First guesses: nadir from the thermopiles as they read; the Sun from the photodiodes of the faces
-    that cannot see the Earth (more than 90 deg + rho from that nadir), where no albedo mixes in, or
-    from every face when none of those is lit. Then ``passes`` times, with one forward-model call
-    (:func:`pilsencube.scene.earth_and_total`) for the scenes where both directions are known, on
-    :data:`COARSE_CAP_NODES` but for the last: nadir from the thermopiles less the Sun's predicted heat,
-    the Sun from the photodiodes less the predicted albedo; and a last nadir from the last pass's heat.
+    First guesses: the Sun from every photodiode that reads it, nadir from the thermopiles with that
+    Sun's heat taken out (:func:`pilsencube.scene.tps_without_sun_C`). Then, where both are known, at
+    most ``passes`` times: the Sun from the photodiodes less the albedo the forward model predicts for
+    both directions (:func:`pilsencube.scene.albedo_A`, its cap integrals tabulated at the assumed
+    altitude), and nadir again for that Sun; a scene stops once a pass moves its Sun less than
+    :data:`TOLERANCE_RAD`.
     """
     assumed = {"altitude_km": altitude_km, "albedo": albedo, "earth_temperature_K": earth_temperature_K}
     curves = model_curves(model, **assumed)
-    epd, bpw, tps = readings.epd_A, readings.bpw_A, readings.tps_C
+    shape = readings.shape
+    epd, bpw, tps = (getattr(readings, name).reshape(-1, 6) for name in ("epd_A", "bpw_A", "tps_C"))
     earth_used, _, _ = face_split(tps)
     per = {
         "earth_epd": _from_faces(epd, earth_used, curves["epd_albedo"]),
         "earth_bpw": _from_faces(bpw, earth_used, curves["bpw_albedo"]),
     }
-    keys = (("epd", "epd_A"), ("bpw", "bpw_A"))
-    values = {key: getattr(readings, name) for key, name in keys}
-    floors = {key: curves[f"{key}_sun"][1][0] * 1e-3 for key, _ in keys}  # below 0.1 % of normal incidence: not the Sun
-    nadir = _earth_from_tps(tps, curves)
-    earthless = np.nan_to_num(nadir @ FACE_NORMALS.T, nan=1.0) < -np.sin(angular_radius_rad(altitude_km))
-    for key, _ in keys:
-        seen = values[key] > floors[key]
-        clean = seen & earthless
-        only_clean = np.any(clean, axis=-1, keepdims=True)
-        per[f"sun_{key}"] = _sun_from_faces(values[key], np.where(only_clean, clean, seen), curves[f"{key}_sun"])
+    values = {"epd": epd, "bpw": bpw}
+    floors = {key: curves[f"{key}_sun"][1][0] * 1e-3 for key in values}  # below 0.1 % of normal incidence: not the Sun
+    for key, v in values.items():
+        per[f"sun_{key}"] = _sun_from_faces(v, v > floors[key], curves[f"{key}_sun"])
     sun = _mean_direction(per["sun_epd"], per["sun_bpw"])
-    heat = np.zeros_like(tps)
-    for step in range(passes):
-        nadir = _earth_from_tps(tps - heat, curves)
-        # The Earth's share where both directions are known; elsewhere there is no albedo or Sun to predict.
-        rows = np.isfinite(nadir[..., 0]) & np.isfinite(sun[..., 0])
-        earth_share = {key: np.zeros_like(tps) for key, _ in keys}
-        heat = np.zeros_like(tps)
-        if np.any(rows):
-            nodes = CAP_NODES if step == passes - 1 else COARSE_CAP_NODES
-            known = Scene._trusted(sun=sun[rows], nadir=nadir[rows],  # unit vectors; values checked by estimate()
-                                   **{name: np.full(np.count_nonzero(rows), float(value)) for name, value in assumed.items()})
-            earth_only, total = earth_and_total(known, model, nodes)
-            heat[rows] = total.tps_C - earth_only.tps_C
-            for key, name in keys:
-                earth_share[key][rows] = getattr(earth_only, name)
-        for key, _ in keys:
-            residual = values[key] - earth_share[key]
-            per[f"sun_{key}"] = _sun_from_faces(residual, residual > floors[key], curves[f"{key}_sun"])
-        sun = _mean_direction(per["sun_epd"], per["sun_bpw"])
-    # The last pass's heat, from the forward model's own quadrature, for the final nadir too.
-    per["earth_tps"] = _earth_from_tps(tps - heat, curves)
-    per = {name: _azel(d) for name, d in per.items()}
+    nadir = _earth_from_tps(tps_without_sun_C(tps, sun, model), curves)
+    # Refined where both directions are known (elsewhere there is no albedo to predict), until the Sun
+    # moves less than TOLERANCE_RAD in a pass.
+    active = np.flatnonzero(np.isfinite(nadir[:, 0]) & np.isfinite(sun[:, 0]))
+    for _ in range(passes):
+        if active.size == 0:
+            break
+        known = Scene._trusted(sun=sun[active], nadir=nadir[active],  # unit vectors; values checked by estimate()
+                               **{name: np.full(active.size, float(value)) for name, value in assumed.items()})
+        for (key, v), current in zip(values.items(), albedo_A(known, model, tabulated=True)):
+            residual = v[active] - current
+            per[f"sun_{key}"][active] = _sun_from_faces(residual, residual > floors[key], curves[f"{key}_sun"])
+        moved = _mean_direction(per["sun_epd"][active], per["sun_bpw"][active])
+        nadir[active] = _earth_from_tps(tps_without_sun_C(tps[active], moved, model), curves)
+        change = np.einsum("ij,ij->i", moved, sun[active])
+        sun[active] = moved
+        active = active[(change < np.cos(TOLERANCE_RAD)) & np.isfinite(moved[:, 0]) & np.isfinite(nadir[active, 0])]
+    per["earth_tps"] = nadir
+    per = {name: _azel(d.reshape(shape + (3,))) for name, d in per.items()}
     sun_az, sun_el = combine([per["sun_epd"], per["sun_bpw"]])
     earth_az, earth_el = per["earth_tps"]
     return Estimate(sun_az=sun_az, sun_el=sun_el, earth_az=earth_az, earth_el=earth_el, per_detector=per, method="vector")

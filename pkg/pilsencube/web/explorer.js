@@ -290,30 +290,44 @@ export function lookup(d, word, rule) {  // lut.lookup_cdeg for one valid unique
 }
 
 // ------------------------------------------------------------------ the vector estimator (attitude.vector)
-function invert(value, curve) {  // _invert: angle (deg, 1-deg grid) where a decreasing curve takes value
+const TOLERANCE_RAD = 1e-2 * DEG, PASSES = 4, OPPOSITE = [2, 3, 0, 1, 5, 4];
+function cosines(value, curve) {  // _cosines: cos(angle) where a decreasing 1-deg curve takes value
   const c = []; let low = Infinity; for (const v of curve) { low = Math.min(low, v); c.push(-low); }
-  const angles = curve.map((_, i) => i);
-  return interp(-value, c, angles);
+  return interp(-value, c, curve.map((_, i) => Math.cos(i * DEG)));
 }
-function direction(cos) {
+function direction(cos) {  // _direction, as a vector (null where all are 0)
   const v = [cos[0] - cos[2], cos[1] - cos[3], cos[4] - cos[5]], n = Math.hypot(...v);
-  return n > 0 ? azel([v[0] / n, v[1] / n, v[2] / n]) : [NaN, NaN];
+  return n > 0 ? [v[0] / n, v[1] / n, v[2] / n] : null;
 }
 function fromFaces(values, mask, curve) {
   const floor = curve[curve.length - 1];
-  return direction(values.map((v, i) => mask[i] && v > floor ? Math.cos(invert(v, curve) * DEG) : 0));
+  return direction(values.map((v, i) => mask[i] && v > floor ? cosines(v, curve) : 0));
 }
-const OPPOSITE = [2, 3, 0, 1, 5, 4];
 function sunFromFaces(values, mask, curve) {  // _sun_from_faces: of each pair of opposite faces the brighter
   return fromFaces(values, mask.map((m, i) => m && values[i] > values[OPPOSITE[i]]), curve);
 }
 function earthFromTps(tps, tc) {  // _earth_from_tps
   let tmin = Infinity, tmax = -Infinity; for (const v of tc) { tmin = Math.min(tmin, v); tmax = Math.max(tmax, v); }
   const blind = tmin + 0.01 * (tmax - tmin);
-  const blindAngle = tc.findIndex((v) => v <= blind);
-  return direction(tps.map((t) => Math.cos((t > blind ? invert(t, tc) : blindAngle) * DEG)));
+  const blindCos = Math.cos(tc.findIndex((v) => v <= blind) * DEG);
+  return direction(tps.map((t) => t > blind ? cosines(t, tc) : blindCos));
 }
-function asVector(azel) { return Number.isFinite(azel[0]) ? azelToVector(azel[0], azel[1]) : null; }
+function tpsWithoutSun(d, model, tps, sun) {  // scene.tps_without_sun_C: the Sun's share taken out exactly
+  if (sun === null) return tps;
+  return tps.map((t, f) => {
+    const c = dot(d.face_normals[f], sun);
+    if (model === "thesis") {
+      const x = d.models.thesis.pchip.TPS_sensitivity.x, sunDeg = acosDeg(c);
+      const s = sunDeg < x[0] || sunDeg > x[x.length - 1] ? 0 : pchip(d.models.thesis.pchip.TPS_sensitivity, sunDeg);
+      return t - d.models.thesis.tps_sun_weight_K * (Number.isFinite(s) ? s : 0);
+    }
+    const p = d.models.physical, temps = p.temperatures;
+    const kelvin = clamp(t + p.zero_celsius_K, temps[0], temps[temps.length - 1]);
+    const sunRadiance = c <= 0 ? 0 : p.sun_band.tps * interpUniform(p.response.tps, 0, p.response_step_deg, acosDeg(c)) / p.tps_omega_sr;
+    const volts = p.volts_per_radiance * (interp(kelvin, temps, p.band_radiance) - p.sensor_band_radiance) - p.volts_per_radiance * sunRadiance;
+    return interp(volts / p.volts_per_radiance + p.sensor_band_radiance, p.band_radiance, temps) - p.zero_celsius_K;
+  });
+}
 function meanDirection(a, b) {  // _mean_direction: the normalised sum, either alone, null for neither
   const v = [0, 0, 0];
   for (const d of [a, b]) if (d) for (let i = 0; i < 3; i++) v[i] += d[i];
@@ -323,37 +337,25 @@ function meanDirection(a, b) {  // _mean_direction: the normalised sum, either a
 function vectorEstimate(d, model, r, altitude, c) {  // attitude.vector.vector_estimate
   const keys = [["epd", "epd_A"], ["bpw", "bpw_A"]], per = {};
   const floors = { epd: c.epd_sun[0] * 1e-3, bpw: c.bpw_sun[0] * 1e-3 };
-  // First guesses: nadir from the thermopiles as they read; the Sun from the faces that cannot see it.
-  const first = asVector(earthFromTps(r.tps_C, c.tps));
-  const limit = -Math.sin(rhoDeg(d, altitude) * DEG);
-  const earthless = first ? [first[0], first[1], -first[0], -first[1], first[2], -first[2]].map((x) => x < limit)
-    : [false, false, false, false, false, false];
-  for (const [k, name] of keys) {
-    const seen = r[name].map((v) => v > floors[k]);
-    const clean = seen.map((v, i) => v && earthless[i]);
-    per[k] = sunFromFaces(r[name], clean.some((v) => v) ? clean : seen, c[k + "_sun"]);
-  }
-  let sun = meanDirection(asVector(per.epd), asVector(per.bpw));
-  let heat = [0, 0, 0, 0, 0, 0], earth = [NaN, NaN];
-  for (let pass = 0; pass < 3; pass++) {
-    earth = earthFromTps(r.tps_C.map((t, i) => t - heat[i]), c.tps);
-    const nadir = asVector(earth);
-    // The Earth's share where both directions are known; elsewhere there is no albedo or Sun to predict.
-    let earthOnly = null;
-    heat = [0, 0, 0, 0, 0, 0];
-    if (sun !== null && nadir !== null) {
-      earthOnly = simulate(d, model, sun, nadir, altitude, false);
-      const withSun = simulate(d, model, sun, nadir, altitude, true);
-      heat = withSun.tps_C.map((t, i) => t - earthOnly.tps_C[i]);
-    }
+  // First guesses: the Sun from every face that reads it, nadir from the thermopiles less its heat.
+  for (const [k, name] of keys) per[k] = sunFromFaces(r[name], r[name].map((v) => v > floors[k]), c[k + "_sun"]);
+  let sun = meanDirection(per.epd, per.bpw);
+  let nadir = earthFromTps(tpsWithoutSun(d, model, r.tps_C, sun), c.tps);
+  // Then the Sun less the albedo predicted for both directions, until a pass moves it less than the tolerance.
+  for (let pass = 0; pass < PASSES && sun !== null && nadir !== null; pass++) {
+    const earthOnly = simulate(d, model, sun, nadir, altitude, false);
     for (const [k, name] of keys) {
-      const residual = r[name].map((v, i) => v - (earthOnly ? earthOnly[name][i] : 0));
+      const residual = r[name].map((v, i) => v - earthOnly[name][i]);
       per[k] = sunFromFaces(residual, residual.map((v) => v > floors[k]), c[k + "_sun"]);
     }
-    sun = meanDirection(asVector(per.epd), asVector(per.bpw));
+    const moved = meanDirection(per.epd, per.bpw);
+    nadir = earthFromTps(tpsWithoutSun(d, model, r.tps_C, moved), c.tps);
+    const change = moved === null ? -2 : dot(moved, sun);
+    sun = moved;
+    if (change >= Math.cos(TOLERANCE_RAD)) break;
   }
-  earth = earthFromTps(r.tps_C.map((t, i) => t - heat[i]), c.tps);  // the last pass's heat, for nadir too
-  const s = combine([per.epd, per.bpw]);
+  const s = combine([per.epd, per.bpw].map((v) => v ? azel(v) : [NaN, NaN]));
+  const earth = nadir ? azel(nadir) : [NaN, NaN];
   return { sun_az: s[0], sun_el: s[1], earth_az: earth[0], earth_el: earth[1] };
 }
 

@@ -136,6 +136,12 @@ def test_tabulated_cap_integrals_edges_and_shapes(rng):
     assert np.all(hidden[:, 0] == 0.0) and np.all(np.max(hidden[:, 1], axis=-1) > 0.0)  # the disk is still seen
     away = earth.interpolate_cap_integrals(cap_table, random_unit_vectors(rng, 1)[0], -FACE_NORMALS[0])
     assert np.all(away[:, :, 0] == 0.0) and np.all(away[:, 1, 1] > 0.0)
+    # The Sun straight above or below the cube: no azimuth of its own, the quadrature's fallback frame.
+    axis = random_unit_vectors(rng, 4)
+    for sign in (1.0, -1.0):
+        exact = earth.cap_integrals(sign * axis, axis, np.full(4, 600.0), table)
+        tabulated = earth.interpolate_cap_integrals(cap_table, sign * axis, axis)
+        assert np.all(np.isfinite(tabulated)) and np.max(np.abs(tabulated - exact)) < 1e-3 * np.max(exact)
     # Batch shapes as cap_integrals; one scene.
     sun, nadir = random_unit_vectors(rng, 6).reshape(2, 3, 3), random_unit_vectors(rng, 6).reshape(2, 3, 3)
     assert earth.interpolate_cap_integrals(cap_table, sun, nadir).shape == (3, 2, 2, 3, 6)

@@ -306,9 +306,9 @@ class CapIntegralTable:
         visible ground starts to be lit, to 180), the face normal's angle from nadir (0 to 90 deg + rho,
         where the Earth sets) and its azimuth about nadir from the Sun's (0-180: mirror symmetry), for
         the albedo and for the Earth's disk.
-    albedo : ndarray of float32, shape (n_sun, n_face, n_azimuth, D)
+    albedo : ndarray of float32, shape (D, n_sun, n_face, n_azimuth)
         ``cap_integrals(...)[:, 0]``, sr.
-    earth_view : ndarray of float32, shape (n_face, n_view_azimuth, D)
+    earth_view : ndarray of float32, shape (D, n_face, n_view_azimuth)
         ``cap_integrals(...)[:, 1]`` (no Sun in it), sr.
     """
 
@@ -368,9 +368,12 @@ def tabulate_cap_integrals(altitude_km, table, nodes=CAP_NODES, steps_deg=CAP_TA
 
     albedo = (weights * np.clip(cap.cos_solar_zenith, 0.0, None)) @ responses(azimuth_deg)
     view = weights @ responses(view_azimuth_deg)
+    albedo = albedo.reshape(sun_deg.shape + face_deg.shape + azimuth_deg.shape + table.shape[1:])
+    view = view.reshape(face_deg.shape + view_azimuth_deg.shape + table.shape[1:])
+    # Detector first: each detector's table is one contiguous block for the interpolation's lookups.
     return CapIntegralTable(altitude_km, sun_deg, face_deg, azimuth_deg, view_azimuth_deg,
-                            albedo.reshape(sun_deg.shape + face_deg.shape + azimuth_deg.shape + table.shape[1:]).astype(np.float32),
-                            view.reshape(face_deg.shape + view_azimuth_deg.shape + table.shape[1:]).astype(np.float32))
+                            np.ascontiguousarray(np.moveaxis(albedo, -1, 0), dtype=np.float32),
+                            np.ascontiguousarray(np.moveaxis(view, -1, 0), dtype=np.float32))
 
 
 def _cells(values, grid):
@@ -387,33 +390,36 @@ def _table_geometry(cap_table, sun, nadir):
     cos_sun = np.sum(sun * nadir, axis=-1, keepdims=True)
     across = sun - cos_sun * nadir  # the Sun's azimuth about nadir; any perpendicular where it has none
     norm = np.linalg.norm(across, axis=-1, keepdims=True)
-    fallback = np.eye(3)[np.argmin(np.abs(nadir), axis=-1)]
-    fallback -= np.sum(fallback * nadir, axis=-1, keepdims=True) * nadir
-    across = np.where(norm > 1e-9, across / np.where(norm > 1e-9, norm, 1.0),
-                      fallback / np.linalg.norm(fallback, axis=-1, keepdims=True))
+    across = across / np.where(norm > 1e-9, norm, 1.0)
+    none = norm[..., 0] <= 1e-9
+    if np.any(none):
+        fallback = np.eye(3)[np.argmin(np.abs(nadir[none]), axis=-1)]
+        fallback -= np.sum(fallback * nadir[none], axis=-1, keepdims=True) * nadir[none]
+        across[none] = fallback / np.linalg.norm(fallback, axis=-1, keepdims=True)
     x, y, z = across @ FACE_NORMALS.T, np.cross(nadir, across) @ FACE_NORMALS.T, nadir @ FACE_NORMALS.T
     return (_cells(np.degrees(np.arccos(np.clip(cos_sun, -1.0, 1.0))), cap_table.sun_deg),
             _cells(np.degrees(np.arccos(np.clip(z, -1.0, 1.0))), cap_table.face_deg),
             np.degrees(np.abs(np.arctan2(y, x))))
 
 
-def _corners(face, azimuth, grid):
-    """The four (face, azimuth) corners of each face's cell: flat indices and weights, (..., 6, 4)."""
-    (j, fj), (k, fk) = face, _cells(azimuth, grid)
-    wj, wk = np.stack([1 - fj, fj], axis=-1), np.stack([1 - fk, fk], axis=-1)
-    index = (j * grid.size + k)[..., None] + np.array([0, 1, grid.size, grid.size + 1], dtype=np.int32)
-    return index, (wj[..., :, None] * wk[..., None, :]).reshape(wj.shape[:-1] + (4,))
+def _interpolated(values, cells, strides):
+    """Multilinear interpolation in each detector's table of ``values`` (D, ...): its cells' corners,
+    one per combination of lower and upper index along every axis, weighted by their fractions."""
+    corners = [(0, 1.0)]
+    for (index, fraction), stride in zip(cells, strides):
+        corners = [(offset + step * stride, weight * w) for offset, weight in corners
+                   for step, w in ((0, 1 - fraction), (1, fraction))]
+    base = sum(index.astype(np.intp) * stride for (index, _), stride in zip(cells, strides))
+    index = base[..., None] + np.array([offset for offset, _ in corners], dtype=np.intp)
+    weights = np.stack(np.broadcast_arrays(*(w for _, w in corners)), axis=-1).astype(np.float32)
+    # np.take on each detector's block: several times faster than fancy indexing of a (..., D) table.
+    return np.stack([np.einsum("...c,...c->...", weights, np.take(v.reshape(-1), index)) for v in values])
 
 
 def _interpolated_albedo(t, geometry):
-    (i, fi), face, azimuth = geometry
-    index, w = _corners(face, azimuth, t.azimuth_deg)
-    plane = t.face_deg.size * t.azimuth_deg.size
-    low = (i * plane)[..., None] + index  # i, fi: (..., 1), one per scene
-    fi = fi[..., None]
-    # np.take: several times faster than fancy indexing here.
-    values = np.take(t.albedo.reshape(-1, t.albedo.shape[-1]), np.concatenate([low, low + plane], axis=-1), axis=0)
-    return np.moveaxis(np.einsum("...c,...cd->...d", np.concatenate([w * (1 - fi), w * fi], axis=-1), values), -1, 0)
+    sun, face, azimuth = geometry
+    n_face, n_az = t.face_deg.size, t.azimuth_deg.size
+    return _interpolated(t.albedo, [sun, face, _cells(azimuth, t.azimuth_deg)], [n_face * n_az, n_az, 1])
 
 
 def interpolate_albedo_kernel(cap_table, sun, nadir):
@@ -439,10 +445,9 @@ def interpolate_cap_integrals(cap_table, sun, nadir):
         As :func:`cap_integrals`.
     """
     geometry = _table_geometry(cap_table, sun, nadir)
-    index, w = _corners(geometry[1], geometry[2], cap_table.view_azimuth_deg)
-    view = np.einsum("...c,...cd->...d", w, np.take(cap_table.earth_view.reshape(-1, cap_table.earth_view.shape[-1]),
-                                                      index, axis=0))
-    return np.stack([_interpolated_albedo(cap_table, geometry), np.moveaxis(view, -1, 0)], axis=1).astype(float)
+    view = _interpolated(cap_table.earth_view, [geometry[1], _cells(geometry[2], cap_table.view_azimuth_deg)],
+                         [cap_table.view_azimuth_deg.size, 1])
+    return np.stack([_interpolated_albedo(cap_table, geometry), view], axis=1).astype(float)
 
 
 @lru_cache(maxsize=1)

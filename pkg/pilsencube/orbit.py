@@ -284,18 +284,6 @@ def ground_track(orbit, t):
 
 
 # ---------------------------------------------------------------------------------------------- Sun
-def _rotation_z(angle):
-    c, s = np.cos(angle), np.sin(angle)
-    zero, one = np.zeros_like(angle), np.ones_like(angle)
-    return np.stack([np.stack([c, s, zero], -1), np.stack([-s, c, zero], -1), np.stack([zero, zero, one], -1)], -2)
-
-
-def _rotation_y(angle):
-    c, s = np.cos(angle), np.sin(angle)
-    zero, one = np.zeros_like(angle), np.ones_like(angle)
-    return np.stack([np.stack([c, zero, -s], -1), np.stack([zero, one, zero], -1), np.stack([s, zero, c], -1)], -2)
-
-
 def precession_matrix(t):
     """IAU 1976 precession (Lieske et al. 1977): mean equator and equinox of J2000 -> of date, (..., 3, 3).
 
@@ -306,7 +294,11 @@ def precession_matrix(t):
     zeta = (2306.2181 + (0.30188 + 0.017998 * centuries) * centuries) * centuries * arcsec
     z = (2306.2181 + (1.09468 + 0.018203 * centuries) * centuries) * centuries * arcsec
     theta = (2004.3109 - (0.42665 + 0.041833 * centuries) * centuries) * centuries * arcsec
-    return _rotation_z(-z) @ _rotation_y(theta) @ _rotation_z(-zeta)
+    # R3(-z) R2(theta) R3(-zeta) multiplied out.
+    c1, s1, c2, s2, c3, s3 = np.cos(zeta), np.sin(zeta), np.cos(theta), np.sin(theta), np.cos(z), np.sin(z)
+    return np.stack([np.stack([c3 * c2 * c1 - s3 * s1, -c3 * c2 * s1 - s3 * c1, -c3 * s2], -1),
+                     np.stack([s3 * c2 * c1 + c3 * s1, -s3 * c2 * s1 + c3 * c1, -s3 * s2], -1),
+                     np.stack([s2 * c1, -s2 * s1, c2], -1)], -2)
 
 
 @_remembers_last_times

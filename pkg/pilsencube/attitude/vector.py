@@ -20,10 +20,12 @@ from ..constants import DEFAULT_ALTITUDE_KM, EARTH_ALBEDO, EARTH_TEMPERATURE_K
 from ..geometry import wrap_azimuth_deg
 from ..quantize import model_curves
 from ..scene import Scene, albedo_A, tps_without_sun_C
-from .common import Estimate, combine, face_split
+from .common import Estimate, combine
 
-#: A pass that moves the Sun less than this ends a scene's refinement, rad (0.01 deg).
-TOLERANCE_RAD = np.radians(1e-2)
+#: A pass that moves the Sun less than this ends a scene's refinement, rad (0.1 deg). Each pass moves it by
+#: a few hundredths of the last on an orbit (a tenth, median, over uniform scenes), so what is left is
+#: at the level of the curves' and the table's own error (~0.005 deg).
+TOLERANCE_RAD = np.radians(0.1)
 #: The face opposite each face (1-3, 2-4, 5-6, zero-based).
 OPPOSITE_FACE = np.array([2, 3, 0, 1, 5, 4])
 
@@ -50,20 +52,17 @@ def _azel(d):
     return az, np.degrees(np.arctan2(d[..., 2], np.hypot(d[..., 0], d[..., 1])))
 
 
-def _from_faces(values, mask, curve):
-    lit = mask & (np.asarray(values) > curve[1][-1])
-    return _direction(np.where(lit, _cosines(values, curve), 0.0))
-
-
-def _sun_from_faces(values, mask, curve):
-    """The Sun from one kind of photodiode: of each pair of opposite faces only the brighter is used.
+def _sun_from_faces(values, floor, curve):
+    """The Sun from one kind of photodiode: the faces reading above ``floor``, of each pair of opposite
+    faces only the brighter.
 
     One direction lights at most one face of a pair. The other reads only albedo, and whatever of it the
     prediction misses (most near the terminator, where the albedo changes fastest with the Sun's height)
     would otherwise count as Sun on the wrong side.
     """
     values = np.asarray(values)
-    return _from_faces(values, mask & (values > values[..., OPPOSITE_FACE]), curve)
+    lit = (values > max(floor, curve[1][-1])) & (values > values[..., OPPOSITE_FACE])
+    return _direction(np.where(lit, _cosines(values, curve), 0.0))
 
 
 def _earth_from_tps(tps, curves):
@@ -86,6 +85,8 @@ def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, a
                     earth_temperature_K=EARTH_TEMPERATURE_K, passes=4):
     """See :func:`pilsencube.estimate` (method="vector"); the assumed scene's values are scalars here.
 
+    ``per_detector``: ``"sun_epd"``, ``"sun_bpw"`` (each photodiode's Sun) and ``"earth_tps"`` -> (az, el).
+
     First guesses: the Sun from every photodiode that reads it, nadir from the thermopiles with that
     Sun's heat taken out (:func:`pilsencube.scene.tps_without_sun_C`). Then, where both are known, at
     most ``passes`` times: the Sun from the photodiodes less the albedo the forward model predicts for
@@ -97,15 +98,11 @@ def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, a
     curves = model_curves(model, **assumed)
     shape = readings.shape
     epd, bpw, tps = (getattr(readings, name).reshape(-1, 6) for name in ("epd_A", "bpw_A", "tps_C"))
-    earth_used, _, _ = face_split(tps)
-    per = {
-        "earth_epd": _from_faces(epd, earth_used, curves["epd_albedo"]),
-        "earth_bpw": _from_faces(bpw, earth_used, curves["bpw_albedo"]),
-    }
+    per = {}
     values = {"epd": epd, "bpw": bpw}
     floors = {key: curves[f"{key}_sun"][1][0] * 1e-3 for key in values}  # below 0.1 % of normal incidence: not the Sun
     for key, v in values.items():
-        per[f"sun_{key}"] = _sun_from_faces(v, v > floors[key], curves[f"{key}_sun"])
+        per[f"sun_{key}"] = _sun_from_faces(v, floors[key], curves[f"{key}_sun"])
     sun = _mean_direction(per["sun_epd"], per["sun_bpw"])
     nadir = _earth_from_tps(tps_without_sun_C(tps, sun, model), curves)
     # Refined where both directions are known (elsewhere there is no albedo to predict), until the Sun
@@ -118,7 +115,7 @@ def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, a
                                **{name: np.full(active.size, float(value)) for name, value in assumed.items()})
         for (key, v), current in zip(values.items(), albedo_A(known, model, tabulated=True)):
             residual = v[active] - current
-            per[f"sun_{key}"][active] = _sun_from_faces(residual, residual > floors[key], curves[f"{key}_sun"])
+            per[f"sun_{key}"][active] = _sun_from_faces(residual, floors[key], curves[f"{key}_sun"])
         moved = _mean_direction(per["sun_epd"][active], per["sun_bpw"][active])
         nadir[active] = _earth_from_tps(tps_without_sun_C(tps[active], moved, model), curves)
         change = np.einsum("ij,ij->i", moved, sun[active])

@@ -290,7 +290,7 @@ export function lookup(d, word, rule) {  // lut.lookup_cdeg for one valid unique
 }
 
 // ------------------------------------------------------------------ the vector estimator (attitude.vector)
-const TOLERANCE_RAD = 1e-2 * DEG, PASSES = 4, OPPOSITE = [2, 3, 0, 1, 5, 4];
+const TOLERANCE_RAD = 0.1 * DEG, PASSES = 4, OPPOSITE = [2, 3, 0, 1, 5, 4];
 function cosines(value, curve) {  // _cosines: cos(angle) where a decreasing 1-deg curve takes value
   const c = []; let low = Infinity; for (const v of curve) { low = Math.min(low, v); c.push(-low); }
   return interp(-value, c, curve.map((_, i) => Math.cos(i * DEG)));

@@ -298,6 +298,44 @@ def test_vector_method_takes_the_sun_from_one_face_of_each_pair(rng):
     assert np.median(err) < 0.05 and np.percentile(err, 95) < 0.1
 
 
+def test_vector_method_stops_each_scene_once_its_sun_settles(rng, monkeypatch):
+    from pilsencube.attitude import vector
+
+    scene = evaluate.uniform_scenes(600, rng)
+    r = pc.simulate(scene)
+    rows = []
+    original = vector.albedo_A
+    monkeypatch.setattr(vector, "albedo_A", lambda known, *a, **k: (rows.append(known.shape[0]), original(known, *a, **k))[1])
+    settled = pc.estimate(r, method="vector")
+    stopped_early, rows[:] = sum(rows), []
+    monkeypatch.setattr(vector, "TOLERANCE_RAD", 0.0)
+    pc.estimate(r, method="vector")
+    every_pass = sum(rows)
+    converged = vector.vector_estimate(r, "physical", passes=8)
+    lit = ~scene.eclipsed
+    # Fewer scenes refined than in every pass, and the answer where iterating on leads.
+    assert stopped_early < 0.8 * every_pass
+    assert np.nanmedian(angular_error_deg(settled.sun_vector, converged.sun_vector)[lit]) < 0.01
+
+
+def test_vector_method_tabulates_the_albedo_only_for_large_batches(rng):
+    from pilsencube.attitude.vector import TABLE_MIN_SCENES
+    from pilsencube.scene import _photodiode_cap_table
+
+    _photodiode_cap_table.cache_clear()
+    n = TABLE_MIN_SCENES + 500
+    scene = pc.Scene(sun=random_unit_vectors(rng, n), nadir=random_unit_vectors(rng, n), altitude_km=777.0)
+    r = pc.simulate(scene)
+    few = pc.Readings(epd_A=r.epd_A[:100], bpw_A=r.bpw_A[:100], tps_C=r.tps_C[:100], model="physical")
+    small = pc.estimate(few, method="vector", altitude_km=777.0)
+    assert _photodiode_cap_table.cache_info().currsize == 0  # the quadrature: a table would cost more
+    large = pc.estimate(r, method="vector", altitude_km=777.0)
+    assert _photodiode_cap_table.cache_info().currsize == 1
+    # The two ways agree to the table's accuracy.
+    lit = ~scene.eclipsed[:100]
+    assert np.nanmedian(angular_error_deg(small.sun_vector, large.sun_vector[:100])[lit]) < 0.01
+
+
 def test_onboard_repair_finds_the_sun_the_thesis_split_bars(rng):
     from pilsencube.attitude.onboard import MARGIN_C, earth_threshold_C
     from pilsencube.scene import face_sweep

@@ -50,6 +50,14 @@ def test_cached_arrays_are_read_only(cached):
         assert not a.flags.writeable
 
 
+def test_cached_cap_table_is_read_only():
+    from pilsencube.scene import _photodiode_cap_table
+
+    table = _photodiode_cap_table(600.0)
+    for a in (table.sun_deg, table.face_deg, table.azimuth_deg, table.albedo):
+        assert not a.flags.writeable
+
+
 def test_cached_mappings_are_read_only():
     with pytest.raises(TypeError):
         det.tps_calibration()["gain"] = 2.0

@@ -147,6 +147,12 @@ def test_tabulated_cap_integrals_edges_and_shapes(rng):
     assert earth.interpolate_cap_integrals(cap_table, sun, nadir).shape == (3, 2, 2, 3, 6)
     np.testing.assert_allclose(earth.interpolate_cap_integrals(cap_table, sun[1, 2], nadir[1, 2]),
                                earth.interpolate_cap_integrals(cap_table, sun, nadir)[:, :, 1, 2], rtol=1e-6)
+    albedo_only = earth.tabulate_cap_integrals(600.0, table, earth_view=False)
+    assert albedo_only.earth_view is None
+    np.testing.assert_array_equal(earth.interpolate_albedo_kernel(albedo_only, sun, nadir),
+                                  earth.interpolate_cap_integrals(cap_table, sun, nadir)[:, 0].astype(np.float32))
+    with pytest.raises(ValueError, match="Earth view"):
+        earth.interpolate_cap_integrals(albedo_only, sun, nadir)
     with pytest.raises(ValueError, match="steps_deg"):
         earth.tabulate_cap_integrals(600.0, table, steps_deg=(1.0, 0.0, 5.0, 1.0))
 

@@ -308,8 +308,9 @@ class CapIntegralTable:
         the albedo and for the Earth's disk.
     albedo : ndarray of float32, shape (D, n_sun, n_face, n_azimuth)
         ``cap_integrals(...)[:, 0]``, sr.
-    earth_view : ndarray of float32, shape (D, n_face, n_view_azimuth)
-        ``cap_integrals(...)[:, 1]`` (no Sun in it), sr.
+    earth_view : ndarray of float32, shape (D, n_face, n_view_azimuth), or None
+        ``cap_integrals(...)[:, 1]`` (no Sun in it), sr; None (and no ``view_azimuth_deg``) when the
+        table was built without it.
     """
 
     altitude_km: float
@@ -320,18 +321,23 @@ class CapIntegralTable:
     albedo: np.ndarray
     earth_view: np.ndarray
 
+    def __post_init__(self):
+        for name in ("sun_deg", "face_deg", "azimuth_deg", "view_azimuth_deg", "albedo", "earth_view"):
+            if getattr(self, name) is not None:
+                getattr(self, name).setflags(write=False)  # kept in caches: nobody may change it
+
 
 def _grid(start, stop, step):
     return np.linspace(start, stop, int(np.ceil((stop - start) / step - 1e-9)) + 1)
 
 
-def tabulate_cap_integrals(altitude_km, table, nodes=CAP_NODES, steps_deg=CAP_TABLE_STEPS_DEG):
+def tabulate_cap_integrals(altitude_km, table, nodes=CAP_NODES, steps_deg=CAP_TABLE_STEPS_DEG, earth_view=True):
     """Tabulate :func:`cap_integrals` at one altitude for :func:`interpolate_cap_integrals`.
 
     The kernels of a face depend on three angles only (see :class:`CapIntegralTable`), and with one
     altitude the quadrature's nodes are the same in every scene's cap frame: the table is one lookup of
     every node against every grid normal and one weighted sum per Sun angle (~20 ms for the default
-    grid). Its values are the quadrature's at the grid points.
+    grid, ~8 ms without the Earth's disk). Its values are the quadrature's at the grid points.
 
     Parameters
     ----------
@@ -342,6 +348,8 @@ def tabulate_cap_integrals(altitude_km, table, nodes=CAP_NODES, steps_deg=CAP_TA
         The quadrature tabulated (:data:`CAP_NODES`).
     steps_deg : (float, float, float, float)
         Grid steps (:data:`CAP_TABLE_STEPS_DEG`).
+    earth_view : bool
+        Tabulate the Earth's disk too (``False``: the albedo alone, for :func:`interpolate_albedo_kernel`).
 
     Returns
     -------
@@ -367,12 +375,13 @@ def tabulate_cap_integrals(altitude_km, table, nodes=CAP_NODES, steps_deg=CAP_TA
         return _nearest_responses(table, cap.local, normals.reshape(3, -1)).reshape(weights.size, -1).astype(float)
 
     albedo = (weights * np.clip(cap.cos_solar_zenith, 0.0, None)) @ responses(azimuth_deg)
-    view = weights @ responses(view_azimuth_deg)
     albedo = albedo.reshape(sun_deg.shape + face_deg.shape + azimuth_deg.shape + table.shape[1:])
-    view = view.reshape(face_deg.shape + view_azimuth_deg.shape + table.shape[1:])
     # Detector first: each detector's table is one contiguous block for the interpolation's lookups.
-    return CapIntegralTable(altitude_km, sun_deg, face_deg, azimuth_deg, view_azimuth_deg,
-                            np.ascontiguousarray(np.moveaxis(albedo, -1, 0), dtype=np.float32),
+    albedo = np.ascontiguousarray(np.moveaxis(albedo, -1, 0), dtype=np.float32)
+    if not earth_view:
+        return CapIntegralTable(altitude_km, sun_deg, face_deg, azimuth_deg, None, albedo, None)
+    view = (weights @ responses(view_azimuth_deg)).reshape(face_deg.shape + view_azimuth_deg.shape + table.shape[1:])
+    return CapIntegralTable(altitude_km, sun_deg, face_deg, azimuth_deg, view_azimuth_deg, albedo,
                             np.ascontiguousarray(np.moveaxis(view, -1, 0), dtype=np.float32))
 
 
@@ -444,6 +453,8 @@ def interpolate_cap_integrals(cap_table, sun, nadir):
     ndarray, shape (D, 2, ..., 6)
         As :func:`cap_integrals`.
     """
+    if cap_table.earth_view is None:
+        raise ValueError("this CapIntegralTable was built without the Earth view (earth_view=False)")
     geometry = _table_geometry(cap_table, sun, nadir)
     view = _interpolated(cap_table.earth_view, [geometry[1], _cells(geometry[2], cap_table.view_azimuth_deg)],
                          [cap_table.view_azimuth_deg.size, 1])

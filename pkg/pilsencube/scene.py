@@ -444,7 +444,7 @@ def _response_table():
 @lru_cache(maxsize=8)
 def _photodiode_cap_table(altitude_km):
     """The cap integrals of the two photodiodes' responses, tabulated at one altitude (for :func:`albedo_A`)."""
-    return tabulate_cap_integrals(altitude_km, _response_table()[:, :2])
+    return tabulate_cap_integrals(altitude_km, _response_table()[:, :2], earth_view=False)
 
 
 def _simulate_physical(scene, parts=("total",)):

@@ -26,6 +26,9 @@ from .common import Estimate, combine
 #: a few hundredths of the last on an orbit (a tenth, median, over uniform scenes), so what is left is
 #: at the level of the curves' and the table's own error (~0.005 deg).
 TOLERANCE_RAD = np.radians(0.1)
+#: Scenes to refine from which the albedo comes from a table of the cap integrals (built in ~8 ms per
+#: assumed altitude, then a sixth of the quadrature's cost); fewer go through the quadrature itself.
+TABLE_MIN_SCENES = 1024
 #: The face opposite each face (1-3, 2-4, 5-6, zero-based).
 OPPOSITE_FACE = np.array([2, 3, 0, 1, 5, 4])
 
@@ -90,9 +93,9 @@ def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, a
     First guesses: the Sun from every photodiode that reads it, nadir from the thermopiles with that
     Sun's heat taken out (:func:`pilsencube.scene.tps_without_sun_C`). Then, where both are known, at
     most ``passes`` times: the Sun from the photodiodes less the albedo the forward model predicts for
-    both directions (:func:`pilsencube.scene.albedo_A`, its cap integrals tabulated at the assumed
-    altitude), and nadir again for that Sun; a scene stops once a pass moves its Sun less than
-    :data:`TOLERANCE_RAD`.
+    both directions (:func:`pilsencube.scene.albedo_A`; its cap integrals tabulated at the assumed
+    altitude when at least :data:`TABLE_MIN_SCENES` scenes are refined), and nadir again for that Sun; a
+    scene stops once a pass moves its Sun less than :data:`TOLERANCE_RAD`.
     """
     assumed = {"altitude_km": altitude_km, "albedo": albedo, "earth_temperature_K": earth_temperature_K}
     curves = model_curves(model, **assumed)
@@ -108,12 +111,13 @@ def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, a
     # Refined where both directions are known (elsewhere there is no albedo to predict), until the Sun
     # moves less than TOLERANCE_RAD in a pass.
     active = np.flatnonzero(np.isfinite(nadir[:, 0]) & np.isfinite(sun[:, 0]))
+    tabulated = active.size >= TABLE_MIN_SCENES
     for _ in range(passes):
         if active.size == 0:
             break
         known = Scene._trusted(sun=sun[active], nadir=nadir[active],  # unit vectors; values checked by estimate()
                                **{name: np.full(active.size, float(value)) for name, value in assumed.items()})
-        for (key, v), current in zip(values.items(), albedo_A(known, model, tabulated=True)):
+        for (key, v), current in zip(values.items(), albedo_A(known, model, tabulated=tabulated)):
             residual = v[active] - current
             per[f"sun_{key}"][active] = _sun_from_faces(residual, floors[key], curves[f"{key}_sun"])
         moved = _mean_direction(per["sun_epd"][active], per["sun_bpw"][active])

@@ -276,15 +276,16 @@ def test_least_squares_works_in_blocks(rng, monkeypatch):
     assert np.median(angular_error_deg(e.earth_vector, large.nadir)) < 0.01  # the blocks are put back in order
 
 
-def test_vector_method_removes_the_suns_heat_and_starts_off_the_earth(rng):
-    # Before: the thermopiles' Earth ignored the Sun's heat (6.4 deg median with the Sun 150-180 deg from
-    # nadir) and the first Sun guess mixed in albedo (1.6 deg median Sun on the physical model).
+def test_vector_method_removes_the_suns_heat_and_the_albedo(rng):
+    # Once: the thermopiles' Earth ignored the Sun's heat (6.4 deg median with the Sun 150-180 deg from
+    # nadir) and the Sun kept the albedo (1.6 deg median on the physical model); then 0.34 and 0.44 deg
+    # with the heat and albedo predicted but the faces of a pair both counted.
     scene = evaluate.uniform_scenes(1500, rng)
     e = pc.estimate(pc.simulate(scene), method="vector")
     lit = ~scene.eclipsed
     behind = np.degrees(np.arccos(np.sum(scene.sun * scene.nadir, axis=-1))) > 150
-    assert np.median(angular_error_deg(e.earth_vector, scene.nadir)[behind]) < 1.5
-    assert np.nanmedian(angular_error_deg(e.sun_vector, scene.sun)[lit]) < 1.0
+    assert np.median(angular_error_deg(e.earth_vector, scene.nadir)[behind]) < 0.2
+    assert np.nanmedian(angular_error_deg(e.sun_vector, scene.sun)[lit]) < 0.02
 
 
 def test_vector_method_takes_the_sun_from_one_face_of_each_pair(rng):

@@ -26,8 +26,8 @@ from .common import Estimate, combine
 #: a few hundredths of the last on an orbit (a tenth, median, over uniform scenes), so what is left is
 #: at the level of the curves' and the table's own error (~0.005 deg).
 TOLERANCE_RAD = np.radians(0.1)
-#: Scenes to refine from which the albedo comes from a table of the cap integrals (built in ~8 ms per
-#: assumed altitude, then a sixth of the quadrature's cost); fewer go through the quadrature itself.
+#: With this many scenes to refine or more, the albedo comes from a table of the cap integrals (built in
+#: ~8 ms per assumed altitude, then a sixth of the quadrature's cost); fewer go through the quadrature.
 TABLE_MIN_SCENES = 1024
 #: The face opposite each face (1-3, 2-4, 5-6, zero-based).
 OPPOSITE_FACE = np.array([2, 3, 0, 1, 5, 4])
@@ -73,7 +73,8 @@ def _earth_from_tps(tps, curves):
     angle_deg, tcurve = curves["tps"]
     # Below 1 % of the curve's span above its floor a face sees no Earth: put it at the angle where that begins.
     blind = tcurve.min() + 0.01 * (tcurve.max() - tcurve.min())
-    return _direction(np.where(tps > blind, _cosines(tps, curves["tps"]), np.cos(np.radians(angle_deg[np.argmax(tcurve <= blind)]))))
+    blind_cos = np.cos(np.radians(angle_deg[np.argmax(tcurve <= blind)]))
+    return _direction(np.where(tps > blind, _cosines(tps, curves["tps"]), blind_cos))
 
 
 def _mean_direction(a, b):

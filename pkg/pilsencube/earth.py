@@ -336,7 +336,7 @@ def tabulate_cap_integrals(altitude_km, table, nodes=CAP_NODES, steps_deg=CAP_TA
 
     The kernels of a face depend on three angles only (see :class:`CapIntegralTable`), and with one
     altitude the quadrature's nodes are the same in every scene's cap frame: the table is one lookup of
-    every node against every grid normal and one weighted sum per Sun angle (~20 ms for the default
+    every node against every grid normal and one weighted sum per Sun angle (~40 ms for the default
     grid, ~8 ms without the Earth's disk). Its values are the quadrature's at the grid points.
 
     Parameters

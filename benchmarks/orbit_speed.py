@@ -3,7 +3,8 @@
 The pipeline (pilsencube.evaluate.orbit_pipeline_timing): SGP4 + TEME -> GCRS and nadir pointing,
 body-frame scenes, simulate, estimate (told the orbit's mean altitude), the reference vectors and
 full_attitude (Wahba). Each stage's time is its fastest of REPEATS runs (after a warm-up orbit that fills
-the caches: tables, skyfield's timescale), with ideal readings and behind the proposed electronics.
+the caches: the estimator's tables, the cap-integral table at the told altitude, skyfield's timescale),
+with ideal readings and behind the proposed electronics.
 
 Run: .venv/bin/python benchmarks/orbit_speed.py [method]   (prints the stage times and the ratios, JSON)
 """
@@ -21,7 +22,7 @@ REPEATS = 5
 def main(method="vector"):
     orb = orbit.example_orbit()
     t = orbit.time_range(orb.epoch, 5800.0, 1.0)
-    evaluate.orbit_pipeline_timing(orb, t[:50], method=method)  # warm-up: timescale, tables
+    evaluate.orbit_pipeline_timing(orb, t, method=method)  # warm-up: timescale, tables
     electronics = pc.electronics.electronics_for(pc.simulate(orbit.body_scenes(orb, orbit.nadir_pointing, t)))
     result = {"samples": int(t.size), "method": method}
     for name, circuit in (("ideal", None), ("proposed electronics", electronics)):

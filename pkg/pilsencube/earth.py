@@ -137,6 +137,20 @@ class CapQuadrature:
 CAP_NODES = (6, 16)
 
 
+def _sun_azimuth_axis(sun, nadir):
+    """Unit vectors along the Sun's direction made perpendicular to nadir (the cap frame's x axis); where
+    the Sun is (anti)parallel to nadir, the axis of nadir's smallest component made perpendicular."""
+    across = sun - np.sum(sun * nadir, axis=-1, keepdims=True) * nadir
+    norm = np.linalg.norm(across, axis=-1, keepdims=True)
+    across = across / np.where(norm > 1e-9, norm, 1.0)
+    none = norm[..., 0] <= 1e-9
+    if np.any(none):
+        fallback = np.eye(3)[np.argmin(np.abs(nadir[none]), axis=-1)]
+        fallback -= np.sum(fallback * nadir[none], axis=-1, keepdims=True) * nadir[none]
+        across[none] = fallback / np.linalg.norm(fallback, axis=-1, keepdims=True)
+    return across
+
+
 def cap_quadrature(sun, nadir, altitude_km, n_radial=CAP_NODES[0], n_azimuth=CAP_NODES[1]):
     """Nodes and weights over the visible spherical cap, for every scene of a batch at once.
 
@@ -169,12 +183,7 @@ def cap_quadrature(sun, nadir, altitude_km, n_radial=CAP_NODES[0], n_azimuth=CAP
     h_ratio = 1.0 / np.sin(rho)
     up = -nadir
     cos_sun_zenith = np.sum(sun * up, axis=-1, keepdims=True)
-    x_axis = sun - cos_sun_zenith * up
-    x_norm = np.linalg.norm(x_axis, axis=-1, keepdims=True)
-    fallback_axis = np.eye(3)[np.argmin(np.abs(up), axis=-1)]
-    fallback = fallback_axis - np.sum(fallback_axis * up, axis=-1, keepdims=True) * up
-    use_sun = x_norm > 1e-9
-    x_axis = np.where(use_sun, x_axis / np.where(use_sun, x_norm, 1.0), fallback / np.linalg.norm(fallback, axis=-1, keepdims=True))
+    x_axis = _sun_azimuth_axis(sun, nadir)
     y_axis = np.cross(up, x_axis)
     sin_sun_zenith = np.sum(sun * x_axis, axis=-1, keepdims=True)
 
@@ -397,14 +406,7 @@ def _table_geometry(cap_table, sun, nadir):
     its azimuth (deg, (..., 6))."""
     sun, nadir = np.broadcast_arrays(np.asarray(sun, float), np.asarray(nadir, float))
     cos_sun = np.sum(sun * nadir, axis=-1, keepdims=True)
-    across = sun - cos_sun * nadir  # the Sun's azimuth about nadir; any perpendicular where it has none
-    norm = np.linalg.norm(across, axis=-1, keepdims=True)
-    across = across / np.where(norm > 1e-9, norm, 1.0)
-    none = norm[..., 0] <= 1e-9
-    if np.any(none):
-        fallback = np.eye(3)[np.argmin(np.abs(nadir[none]), axis=-1)]
-        fallback -= np.sum(fallback * nadir[none], axis=-1, keepdims=True) * nadir[none]
-        across[none] = fallback / np.linalg.norm(fallback, axis=-1, keepdims=True)
+    across = _sun_azimuth_axis(sun, nadir)  # the frame cap_quadrature puts its nodes in
     x, y, z = across @ FACE_NORMALS.T, np.cross(nadir, across) @ FACE_NORMALS.T, nadir @ FACE_NORMALS.T
     return (_cells(np.degrees(np.arccos(np.clip(cos_sun, -1.0, 1.0))), cap_table.sun_deg),
             _cells(np.degrees(np.arccos(np.clip(z, -1.0, 1.0))), cap_table.face_deg),

@@ -374,6 +374,8 @@ def orbit_pipeline_timing(orbit_, t, attitude=orbit.nadir_pointing, method="vect
         ``samples``, and from the last run ``attitude_error_deg`` (N, 3) (:func:`pilsencube.orbit.attitude_error_deg`)
         and ``eclipsed`` (N,).
     """
+    if told_altitude not in ("mean", "each"):
+        raise ValueError(f"told_altitude must be 'mean' or 'each', got {told_altitude!r}")
     best = dict.fromkeys(ORBIT_STAGES, np.inf)
     for _ in range(int(repeats)):
         orbit.TLEOrbit.state.cache_clear()
@@ -386,8 +388,6 @@ def orbit_pipeline_timing(orbit_, t, attitude=orbit.nadir_pointing, method="vect
         rng = None if electronics is None else np.random.default_rng(seed)
         readings = simulate(scenes, noise=electronics, rng=rng)
         times.append(time.perf_counter())
-        if told_altitude not in ("mean", "each"):
-            raise ValueError(f"told_altitude must be 'mean' or 'each', got {told_altitude!r}")
         told = float(np.round(np.mean(scenes.altitude_km))) if told_altitude == "mean" else scenes.altitude_km
         estimated = estimate(readings, method=method, altitude_km=told, **(estimate_options or {}))
         times.append(time.perf_counter())

@@ -180,7 +180,7 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True):
         Required with ``noise``: the noise draws.
     sun_direct : bool
         ``False`` leaves the Sun's direct light out (every detector): what the Earth alone gives, e.g.
-        to predict and remove albedo (:func:`earth_and_total` gives both from one quadrature).
+        to predict and remove albedo (:func:`albedo_A` gives the photodiodes' share alone).
 
     Returns
     -------
@@ -196,7 +196,7 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True):
     if model == "thesis":
         ideal = _simulate_thesis(scene, sun_direct)
     else:
-        (ideal,) = _blocked(scene, lambda block: _simulate_physical(block, ("total" if sun_direct else "earth",)))
+        (ideal,) = _blocked(scene, lambda block: (_simulate_physical(block, sun_direct),))
     if noise is None:
         return ideal
     if int(np.prod(scene.shape)) <= BLOCK:
@@ -278,8 +278,7 @@ def albedo_A(scene, model="physical", tabulated=False):
         r = _simulate_thesis(scene, False)
         return r.epd_A, r.bpw_A
     if not tabulated:
-        (r,) = _blocked(scene, lambda block: _simulate_physical(block, ("earth",)))
-        return r.epd_A, r.bpw_A
+        return _blocked(scene, lambda block: _physical_outputs(block, sun_direct=False)[:2])
     altitude_km = scene.altitude_km.flat[0] if scene.altitude_km.size else DEFAULT_ALTITUDE_KM
     if np.any(scene.altitude_km != altitude_km):
         raise ValueError("tabulated=True needs one altitude for the whole batch")
@@ -329,7 +328,7 @@ def detector_signals(scene, model="physical", earths=None):
 
     def stacked(block, *variants):
         earth = dict(zip(("albedo", "earth_temperature_K"), variants))
-        ((epd, bpw, radiance),) = _physical_outputs(block, ("total",), **earth)
+        epd, bpw, radiance = _physical_outputs(block, **earth)
         return (np.concatenate(np.broadcast_arrays(epd, bpw, det.tps_output_V(radiance)), axis=-1),)
 
     return _blocked(scene, stacked, () if earths is None else earths)[0]
@@ -447,14 +446,14 @@ def _photodiode_cap_table(altitude_km):
     return tabulate_cap_integrals(altitude_km, _response_table()[:, :2], earth_view=False)
 
 
-def _simulate_physical(scene, parts=("total",)):
-    """Physical readings for each of ``parts``: "earth" (no direct Sun) or "total", one cap quadrature."""
-    return tuple(Readings(epd_A=epd, bpw_A=bpw, tps_C=det.tps_apparent_temperature_C(det.tps_output_V(radiance)),
-                          model="physical") for epd, bpw, radiance in _physical_outputs(scene, parts))
+def _simulate_physical(scene, sun_direct=True):
+    epd, bpw, radiance = _physical_outputs(scene, sun_direct)
+    return Readings(epd_A=epd, bpw_A=bpw, tps_C=det.tps_apparent_temperature_C(det.tps_output_V(radiance)),
+                    model="physical")
 
 
-def _physical_outputs(scene, parts, albedo=None, earth_temperature_K=None):
-    """(EPD A, BPW A, TPS weighted band radiance W m^-2 sr^-1) for each of ``parts``, one cap quadrature.
+def _physical_outputs(scene, sun_direct=True, albedo=None, earth_temperature_K=None):
+    """EPD (A), BPW (A) and TPS weighted band radiance (W m^-2 sr^-1), the Sun's direct light with ``sun_direct``.
 
     ``albedo``, ``earth_temperature_K``: instead of the scene's, arrays of shape (V,) + scene.shape
     (the outputs then get that leading axis): other Earths seen in the same geometry, no new quadrature.
@@ -462,8 +461,6 @@ def _physical_outputs(scene, parts, albedo=None, earth_temperature_K=None):
     albedo = scene.albedo if albedo is None else albedo
     earth_temperature_K = scene.earth_temperature_K if earth_temperature_K is None else earth_temperature_K
     sun_band = _solar_band_responses()
-    sunlit = ~scene.eclipsed[..., None]
-    cos_sun = scene.sun @ FACE_NORMALS.T
     # (detector, [albedo, Earth view], ..., 6): Lambertian albedo radiance a E cos(sz) / pi per node.
     kernels = cap_integrals(scene.sun, scene.nadir, scene.altitude_km, _response_table())
     albedo_over_pi = np.asarray(albedo)[..., None] / np.pi
@@ -474,12 +471,9 @@ def _physical_outputs(scene, parts, albedo=None, earth_temperature_K=None):
     earth_radiance = (sun_band["tps"] * albedo_over_pi * kernels[2, 0]
                       + det.tps_band_radiance(earth_temperature_K)[..., None] * earth_view
                       + det.tps_band_radiance(SPACE_TEMPERATURE_K) * (omega - earth_view)) / omega
-    out = []
-    for part in parts:
-        if part == "earth":
-            out.append((earth["epd"], earth["bpw"], earth_radiance))
-            continue
-        currents = [earth[key] + d.area_m2 * sun_band[key] * sunlit * d.angular_response(cos_sun)
-                    for key, d in (("epd", det.EPD365), ("bpw", det.BPW21))]
-        out.append((*currents, earth_radiance + sunlit * _sun_tps_radiance(cos_sun)))
-    return out
+    if not sun_direct:
+        return earth["epd"], earth["bpw"], earth_radiance
+    sunlit, cos_sun = ~scene.eclipsed[..., None], scene.sun @ FACE_NORMALS.T
+    currents = [earth[key] + d.area_m2 * sun_band[key] * sunlit * d.angular_response(cos_sun)
+                for key, d in (("epd", det.EPD365), ("bpw", det.BPW21))]
+    return (*currents, earth_radiance + sunlit * _sun_tps_radiance(cos_sun))

@@ -61,10 +61,6 @@ def _sigma(readings, electronics, curves):
                            for f, floor in zip(("epd_A", "bpw_A", "tps_C"), floors)], axis=-1)
 
 
-def _predicted(scene, model, electronics):
-    return likelihood.predicted_measured(scene, model, electronics)
-
-
 def _forward_jacobian(scene, base, model, electronics, free):
     """d readings / d unknowns by forward differences from ``base`` (the scenes' own readings), (n, 18, k).
 
@@ -80,7 +76,8 @@ def _forward_jacobian(scene, base, model, electronics, free):
     columns = [None] * len(free)
     if angles:
         offsets = np.moveaxis(signed[:, angles, None] * np.eye(len(angles)), -2, 0)  # (a, n, a)
-        moved = _predicted(likelihood.displaced(scene, offsets, [free[i] for i in angles]), model, electronics)
+        moved = likelihood.predicted_measured(likelihood.displaced(scene, offsets, [free[i] for i in angles]), model,
+                                              electronics)
         for row, i in enumerate(angles):
             columns[i] = moved[row]
     if earths:
@@ -105,7 +102,7 @@ def _fit(scene, observed, sigma, model, electronics, free, iterations):
     steps = likelihood.STEPS[free]
     k = len(free)
     eye = np.eye(k)
-    base = _predicted(scene, model, electronics)
+    base = likelihood.predicted_measured(scene, model, electronics)
     cost = np.sum(((observed - base) / sigma) ** 2, axis=-1)
     jacobians = _forward_jacobian(scene, base, model, electronics, free)
     damping = np.full(cost.shape, 1e-3)
@@ -132,7 +129,7 @@ def _fit(scene, observed, sigma, model, electronics, free, iterations):
             reachable = np.sum(grad[..., 0] * np.linalg.solve(jtj + floor[..., None] * eye, grad)[..., 0], axis=-1)
         step = np.where(np.isfinite(step), step, 0.0)
         trial = likelihood.moved(now, step, free)
-        trial_base = _predicted(trial, model, electronics)
+        trial_base = likelihood.predicted_measured(trial, model, electronics)
         trial_cost = np.sum(((obs - trial_base) / sig) ** 2, axis=-1)
         # Broyden: the readings moved by (trial - base) for the unknowns' change; scaled by the steps so
         # that radians, albedo and kelvins weigh alike.
@@ -203,7 +200,7 @@ def _dusk_start(scene, observed, sigma, model, electronics):
     candidates = np.concatenate([nadir[None], ring])  # (9, m, 3)
     tiled = Scene(**{**{name: np.broadcast_to(getattr(scene, name), (9,) + getattr(scene, name).shape)
                         for name in _FIELDS}, "sun": candidates})
-    costs = np.sum(((observed - _predicted(tiled, model, electronics)) / sigma) ** 2, axis=-1)
+    costs = np.sum(((observed - likelihood.predicted_measured(tiled, model, electronics)) / sigma) ** 2, axis=-1)
     return np.take_along_axis(candidates, np.argmin(costs, axis=0)[None, :, None], axis=0)[0]
 
 
@@ -229,8 +226,9 @@ def _group_fit(start, observed, sigma, model, electronics, free, iterations, cor
         rho = angular_radius_rad(tiled.altitude_km)[:, None] + EDGE_MARGIN_RAD
         starts = Scene._trusted(**{**{name: getattr(tiled, name) for name in _FIELDS},
                                    "sun": _apart(np.repeat(CORNERS, retry.size, axis=0), tiled.nadir, rho)})
-        start_cost = np.sum(((np.tile(observed[retry], (count, 1)) - _predicted(starts, model, electronics))
-                             / np.tile(sigma[retry], (count, 1))) ** 2, axis=-1).reshape(count, retry.size)
+        predicted = likelihood.predicted_measured(starts, model, electronics)
+        start_cost = np.sum(((np.tile(observed[retry], (count, 1)) - predicted) / np.tile(sigma[retry], (count, 1))) ** 2,
+                            axis=-1).reshape(count, retry.size)
         chosen = np.argsort(start_cost, axis=0, kind="stable")[:RETRY_STARTS]  # (RETRY_STARTS, m) corners
         flat = (chosen * retry.size + np.arange(retry.size)).ravel()
         tiles = (RETRY_STARTS, 1)

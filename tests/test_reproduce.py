@@ -179,3 +179,19 @@ def test_cli_unknown_command_exits_nonzero():
     with pytest.raises(SystemExit) as exc:
         main(["frobnicate"])
     assert exc.value.code != 0
+
+
+def test_errata_e4_states_the_epd_albedo_shortfall_the_records_give(records):
+    # The summary row and the entry quote one number: how far Table C.1's EPD albedo falls below the model.
+    text = (Path(__file__).resolve().parents[1] / "book" / "errata.md").read_text()
+    ratios = [r.thesis / r.value for name, r in records.items() if name.startswith("C.1/EPD albedo/")]
+    shortfall = round(100 * (1 - min(ratios)))
+    stated = re.findall(r"EPD albedo up to (\d+) % below|currents up to (\d+) % below", text)
+    assert len(stated) == 2, stated
+    assert {int(a or b) for a, b in stated} == {shortfall}, (stated, shortfall)
+
+
+def test_the_split_of_sunlight_is_compared_as_the_thesis_states_it(records):
+    # A share 22 % below the thesis's "10 %" is not marked as agreeing (erratum E26).
+    uv = records["ch2/UV share of the solar spectrum"]
+    assert abs(uv.rel_error) > 0.05 and not uv.agrees and "E26" in uv.note

@@ -161,8 +161,12 @@ def chapter2_records():
     ]
     for band in ("UV", "visible", "IR"):
         key = f"{band} share of the solar spectrum"
-        # Printed to the nearest ten per cent ("roughly 40 %, 50 % and the remaining 10 %").
-        records.append(_record(f"ch2/{key}", c[key][0] / 100, shares[band], "1", c[key][2], atol=0.05))
+        # "Roughly 40 %, 50 % and the remaining 10 %": compared as the split the thesis states, to 5 %
+        # relative (a share within half a ten-per-cent step would call 7.7 % "10 %").
+        records.append(_record(f"ch2/{key}", c[key][0] / 100, shares[band], "1", c[key][2],
+                               f"AM0 (ASTM G173) puts {shares[band]:.1%} of sunlight in ch. 2's {band} band,"
+                               f" {_rel_error(shares[band], c[key][0] / 100):+.0%} of the thesis's round"
+                               f" {c[key][0]:.0f} %; see erratum E26"))
     records.append(_record("ch2/Wien peak of the Sun", c["Wien peak of the Sun"][0],
                            wien_peak_wavelength_m(t_sun), "m", c["Wien peak of the Sun"][2]))
     records.append(_record("ch2/Wien peak of the Earth", c["Wien peak of the Earth"][0],

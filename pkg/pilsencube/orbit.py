@@ -19,6 +19,7 @@ ICRF/J2000 axes). Every position, velocity and direction below is in it unless a
 Rotations follow the explorer's convention: a :class:`scipy.spatial.transform.Rotation` ``R`` maps
 body vectors into the inertial (or reference) frame, ``v_ref = R.apply(v_body)``.
 """
+import warnings
 from dataclasses import dataclass
 from functools import cached_property, lru_cache, wraps
 
@@ -48,21 +49,93 @@ _UNIX_EPOCH = np.datetime64("1970-01-01T00:00:00", "ns")
 
 
 # --------------------------------------------------------------------------------------------- time
+#: The times the package can hold (``datetime64[ns]`` covers 1677-09-21 to 2262-04-11), UTC; outside them
+#: numpy's cast wraps silently (the year 3000 would become 1830).
+FIRST_TIME, LAST_TIME = np.datetime64("1678-01-01T00:00:00", "s"), np.datetime64("2262-01-01T00:00:00", "s")
+#: The most times :func:`time_range` makes (a year every 3 s): more is almost always a step in the wrong unit.
+MAX_TIMES = 10**7
+
+
 def as_times(t):
-    """Times as a ``datetime64[ns]`` array (UTC); ValueError for anything else (strings are parsed)."""
+    """Times as a ``datetime64[ns]`` array (UTC).
+
+    Parameters
+    ----------
+    t : numpy.datetime64, str, datetime.datetime or array_like of them
+        UTC; strings are parsed (ISO 8601).
+
+    Returns
+    -------
+    ndarray of datetime64[ns]
+
+    Raises
+    ------
+    ValueError
+        For numbers (``as_times(0)`` is not read as nanoseconds since 1970), text that is not a date, NaT,
+        and times outside :data:`FIRST_TIME` ... :data:`LAST_TIME` (1678-2262, ``datetime64[ns]``'s range).
+    """
     try:
-        times = np.asarray(t, dtype="datetime64[ns]")
+        raw = np.asarray(t)
+        if raw.dtype.kind in "biufc" and raw.size:
+            raise TypeError
+        if raw.dtype.kind != "M":
+            raw = np.asarray(t, dtype="datetime64")  # each value in its own unit: the range is checked below
     except (TypeError, ValueError):
-        raise ValueError(f"t must be numpy.datetime64 (UTC) or an array of them, got {type(t).__name__}") from None
-    if np.any(np.isnat(times)):
+        raise ValueError(f"t must be numpy.datetime64 (UTC) or an array of them, got {type(t).__name__} "
+                         f"{str(t)[:40]!r}") from None
+    if np.any(np.isnat(raw)):
         raise ValueError("t contains NaT")
-    return times
+    if raw.size:
+        seconds = raw.astype("datetime64[s]")
+        if np.any(seconds < FIRST_TIME) or np.any(seconds > LAST_TIME):
+            raise ValueError(f"t must be within {FIRST_TIME} and {LAST_TIME} UTC (numpy's datetime64[ns]), got "
+                             f"{seconds.min()} ... {seconds.max()}")
+    return raw.astype("datetime64[ns]", copy=False)
+
+
+def _finite_number(value, name):
+    """``value`` as a finite float, or a ValueError that names it."""
+    number = as_float_array(value, name)
+    if number.ndim or not np.isfinite(number):
+        raise ValueError(f"{name} must be one finite number, got {str(value)[:40]!r}")
+    return float(number)
 
 
 def time_range(start, duration_s, step_s):
-    """Times from ``start`` (datetime64, UTC) every ``step_s`` seconds for ``duration_s`` seconds (end excluded)."""
-    offsets = np.arange(0.0, float(duration_s), float(step_s))
-    return as_times(start) + np.round(offsets * 1e9).astype("timedelta64[ns]")
+    """Times from ``start`` every ``step_s`` seconds for ``duration_s`` seconds (end excluded).
+
+    Parameters
+    ----------
+    start : numpy.datetime64
+        UTC, one time.
+    duration_s : float
+        >= 0, s.
+    step_s : float
+        > 0, s.
+
+    Returns
+    -------
+    ndarray of datetime64[ns], shape (ceil(duration_s / step_s),)
+
+    Raises
+    ------
+    ValueError
+        For a step that is not > 0, a duration that is not finite and >= 0, more than :data:`MAX_TIMES`
+        times, or an end past :data:`LAST_TIME`.
+    """
+    begin = as_times(start)
+    if begin.ndim:
+        raise ValueError(f"start must be one time, got shape {begin.shape}")
+    duration, step = _finite_number(duration_s, "duration_s"), _finite_number(step_s, "step_s")
+    if duration < 0 or step <= 0:
+        raise ValueError(f"duration_s must be >= 0 and step_s > 0, got {duration:g} and {step:g}")
+    if duration / step > MAX_TIMES:
+        raise ValueError(f"time_range would make {duration / step:.3g} times, more than MAX_TIMES = {MAX_TIMES:g}: "
+                         "a longer step_s?")
+    if seconds_since(begin, FIRST_TIME) + duration > seconds_since(LAST_TIME, FIRST_TIME):
+        raise ValueError(f"time_range ends after {LAST_TIME} (numpy's datetime64[ns] range)")
+    offsets = np.arange(0.0, duration, step)
+    return begin + np.round(offsets * 1e9).astype("timedelta64[ns]")
 
 
 def seconds_since(t, epoch):
@@ -190,6 +263,9 @@ class TLEOrbit:
     line2: str
     name: str = ""
 
+    def __post_init__(self):
+        check_tle(self.line1, self.line2)
+
     @cached_property
     def satellite(self):
         """The :class:`skyfield.api.EarthSatellite`."""
@@ -212,14 +288,22 @@ class TLEOrbit:
 
         skyfield's (IAU 2000A nutation, equation of the equinoxes) at hourly nodes spanning ``t``, linearly
         interpolated: the matrix changes by < 1e-7 per hour (precession and nutation), so the
-        interpolation is good to 1e-12 and costs nothing per sample.
+        interpolation is good to 1e-12 and costs nothing per sample. Where the nodes would outnumber the
+        times ten to one (a few times years apart), skyfield's matrix at each time instead: the cost
+        follows the samples, not the span.
         """
         from skyfield.sgp4lib import TEME  # noqa: PLC0415 (third-party, see _timescale)
 
         times = as_times(t).reshape(-1)
+        if times.size == 0:
+            return np.zeros(as_times(t).shape + (3, 3))
         start = times.min()
         span = seconds_since(times.max(), start)
-        nodes_s = np.linspace(0.0, span, max(2, int(np.ceil(span / 3600.0)) + 1))
+        count = max(2, int(np.ceil(span / 3600.0)) + 1)
+        if count > 10 * times.size + 1000:  # a few times far apart: skyfield's at each (exact), not hourly nodes
+            gcrs_to_teme = TEME.rotation_at(skyfield_time(times))
+            return np.transpose(gcrs_to_teme, (2, 1, 0)).reshape(as_times(t).shape + (3, 3))
+        nodes_s = np.linspace(0.0, span, count)
         node_times = start + np.round(nodes_s * 1e9).astype("timedelta64[ns]")
         gcrs_to_teme = TEME.rotation_at(skyfield_time(node_times))  # (3, 3, nodes): r_TEME = M r_GCRS
         to_gcrs = np.transpose(gcrs_to_teme, (2, 1, 0)).reshape(-1, 9)
@@ -232,22 +316,124 @@ class TLEOrbit:
         """Position (m) and velocity (m/s) in the GCRS, each shape ``t.shape + (3,)``.
 
         SGP4 in TEME (``Satrec.sgp4_array``), then :meth:`teme_to_gcrs` (the frame's slow turning, 1e-7
-        rad/hour, is left out of the velocity). Raises if SGP4 reports an error at any time (e.g. decay).
+        rad/hour, is left out of the velocity). An empty ``t`` gives empty arrays.
+
+        Raises
+        ------
+        ValueError
+            If SGP4 reports an error (e.g. 6: decayed) at any of the times, or anywhere between the epoch
+            and them: after a decay SGP4's polynomials turn round and, weeks later, give orbits of 1e8 km
+            with no error.
+
+        Warns
+        -----
+        UserWarning
+            For times more than :data:`MAX_EXTRAPOLATION_DAYS` from the element set's epoch.
         """
         times = as_times(t)
+        if times.size == 0:
+            return np.zeros(times.shape + (3,)), np.zeros(times.shape + (3,))
         jd = julian_date_utc(times.reshape(-1)) - 0.5
-        whole = np.floor(jd)
-        error, r_km, v_km_s = self.satrec.sgp4_array(whole + 0.5, jd - whole)
+        path = self._path(times)  # a daily grid from the epoch to the times, in the same call
+        both = np.concatenate([jd, path])
+        whole = np.floor(both)
+        error, r_km, v_km_s = self.satrec.sgp4_array(whole + 0.5, both - whole)
+        error, r_km, v_km_s, path_error = error[:jd.size], r_km[:jd.size], v_km_s[:jd.size], error[jd.size:]
         if np.any(error):
-            raise ValueError(f"SGP4 failed (error {int(np.max(error))}) at {np.count_nonzero(error)} of the times")
+            raise ValueError(f"SGP4 failed (error {int(np.max(error))}: {_SGP4_ERRORS.get(int(np.max(error)), '')}) "
+                             f"at {np.count_nonzero(error)} of the times")
+        if np.any(path_error):
+            first = int(np.argmax(path_error != 0))
+            raise ValueError(f"SGP4 failed (error {int(path_error[first])}: "
+                             f"{_SGP4_ERRORS.get(int(path_error[first]), '')}) {abs(path[first] + 0.5 - julian_date_utc(self.epoch)):.1f} "
+                             "days from the epoch, before some of the times: the orbit does not reach them")
         rotation = self.teme_to_gcrs(times.reshape(-1))
         r = np.einsum("nij,nj->ni", rotation, r_km) * 1e3
         v = np.einsum("nij,nj->ni", rotation, v_km_s) * 1e3
         return r.reshape(times.shape + (3,)), v.reshape(times.shape + (3,))
 
 
+    def _path(self, times):
+        """Julian dates (minus 0.5) of a daily grid from the epoch to the earliest and the latest of ``times``.
+
+        SGP4 is run there too: a decay between the epoch and the times shows as an error on it. Warns for
+        times more than :data:`MAX_EXTRAPOLATION_DAYS` from the epoch.
+        """
+        days = seconds_since(times.reshape(-1), self.epoch) / 86400.0
+        far = float(np.max(np.abs(days)))
+        if far > MAX_EXTRAPOLATION_DAYS:
+            warnings.warn(f"SGP4 extrapolated {far:.0f} days from the element set's epoch {self.epoch}: element "
+                          f"sets are meant for days to weeks (beyond {MAX_EXTRAPOLATION_DAYS:g} days this warns)",
+                          stacklevel=4)
+        epoch_jd = julian_date_utc(self.epoch) - 0.5
+        ends = [end for end in (days.min(), days.max()) if end != 0]
+        return np.concatenate([epoch_jd + np.linspace(0.0, end, int(np.ceil(abs(end))) + 1) for end in ends] or [[]])
+
+
+#: SGP4's error codes (Vallado et al. 2006).
+_SGP4_ERRORS = {1: "mean eccentricity out of range", 2: "mean motion below zero",
+                3: "perturbed eccentricity out of range", 4: "semi-latus rectum below zero",
+                6: "the orbit has decayed"}
+#: :meth:`TLEOrbit.state` warns for times further than this from the epoch, days.
+MAX_EXTRAPOLATION_DAYS = 400.0
+#: The columns (0-based, end excluded) of the numeric fields of a TLE's two lines, and their names.
+_TLE_FIELDS = {
+    1: ((2, 7, "satellite number"), (18, 20, "epoch year"), (20, 32, "epoch day"),
+        (33, 43, "first derivative of mean motion")),
+    2: ((2, 7, "satellite number"), (8, 16, "inclination"), (17, 25, "right ascension of the node"),
+        (26, 33, "eccentricity"), (34, 42, "argument of perigee"), (43, 51, "mean anomaly"),
+        (52, 63, "mean motion")),
+}
+
+
+def tle_checksum(line):
+    """The checksum of a TLE line: its first 68 characters' digits summed, each ``-`` counting 1, modulo 10."""
+    return sum(int(c) if c.isdigit() else c == "-" for c in line[:68]) % 10
+
+
+def check_tle(line1, line2):
+    """Check a two-line element set's format before SGP4 reads it.
+
+    Each line must be 69 characters, start with its line number and a space, carry the same satellite
+    number, have numbers in its numeric columns and end in the right checksum (a corrupted digit then
+    gives an error, not a different orbit). Ranges: inclination 0-180 deg, mean motion > 0.
+
+    Raises
+    ------
+    ValueError
+        Naming the line and what is wrong.
+    """
+    for number, line in ((1, line1), (2, line2)):
+        if not isinstance(line, str):
+            raise ValueError(f"line{number} must be a str, got {type(line).__name__}")
+        if len(line) != 69:
+            raise ValueError(f"line{number} must be 69 characters long, got {len(line)}: {line!r}")
+        if not line.startswith(f"{number} "):
+            raise ValueError(f"line{number} must start with '{number} ', got {line[:2]!r}")
+        if not line[68].isdigit() or int(line[68]) != tle_checksum(line):
+            raise ValueError(f"line{number} fails its checksum (last digit {line[68]!r}, expected "
+                             f"{tle_checksum(line)}): a digit is wrong")
+        for begin, end, what in _TLE_FIELDS[number]:
+            text = line[begin:end].strip()
+            try:
+                float(text if number == 1 or what != "eccentricity" else "0." + text)
+            except ValueError:
+                raise ValueError(f"line{number} columns {begin + 1}-{end} ({what}) must be a number, got "
+                                 f"{line[begin:end]!r}") from None
+    if line1[2:7] != line2[2:7]:
+        raise ValueError(f"line1 and line2 are of different satellites ({line1[2:7]!r}, {line2[2:7]!r})")
+    if not 0 <= float(line2[8:16]) <= 180 or not float(line2[52:63]) > 0:
+        raise ValueError("line2: inclination must be within 0-180 deg and mean motion > 0 rev/day")
+
+
 def from_tle(line1, line2, name=""):
-    """:class:`TLEOrbit` from the two lines of an element set (checked by SGP4 on first use)."""
+    """:class:`TLEOrbit` from the two lines of an element set, checked (:func:`check_tle`, then SGP4).
+
+    Raises
+    ------
+    ValueError
+        If the lines are not a well-formed element set or SGP4 rejects them.
+    """
     orbit = TLEOrbit(str(line1).strip(), str(line2).strip(), name)
     if orbit.satellite.model.error:
         raise ValueError(f"SGP4 rejects the element set (error {orbit.satellite.model.error})")

@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: book test chromium mathjax lab clean
+.PHONY: book test chromium mathjax lab student clean
 
 # MathJax, served by the book itself (book/_ext/offline.py copies it into the build): from the npm
 # registry into a git-ignored folder, never committed. Needs npm (Node.js).
@@ -37,9 +37,14 @@ chromium: $(STAMP)
 test: chromium book
 	CHROMIUM="$$(cat $(VENV)/chromium)" $(PY) -m pytest -q
 
+# The chapters as plain Jupyter notebooks (no MyST left as raw text) for a course: student/ without the
+# solutions, teacher/ with them (tools/student.py).
+student: $(STAMP)
+	$(PY) tools/student.py
+
 lab: $(STAMP)
 	$(PY) -m pip install -q jupyterlab
 	$(VENV)/bin/jupyter lab notebooks
 
 clean:
-	rm -rf _build
+	rm -rf _build student teacher

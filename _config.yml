@@ -4,7 +4,7 @@ author: The PilsenCUBE book developers
 copyright: "2026"
 logo: ""
 only_build_toc_files: true
-exclude_patterns: [".venv", "_build", ".pytest_cache", ".git", ".ci", "**.ipynb_checkpoints", "README.md", "tests", "pkg", "benchmarks"]
+exclude_patterns: [".venv", "_build", "student", "teacher", ".pytest_cache", ".git", ".ci", "**.ipynb_checkpoints", "README.md", "tests", "pkg", "benchmarks"]
 
 execute:
   execute_notebooks: force

@@ -19,3 +19,4 @@ parts:
       - file: book/references
       - file: book/glossary
       - file: book/run
+      - file: book/teaching

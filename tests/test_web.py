@@ -389,3 +389,63 @@ def test_data_weight_and_shapes():
                                         KERNEL_GRID["n_harmonics"]]
     assert data["models"]["physical"]["earth_view"]["values"]["shape"] == [EARTH_VIEW_GRID[k] for k in ("n_rho", "n_u", "n_phi")]
     assert len(model_data_json(("thesis",)).encode()) < 60 * 1024
+
+
+FACE_CENTRES = {1: (0.0, 0.0), 2: (90.0, 0.0), 3: (180.0, 0.0), 4: (270.0, 0.0), 5: (0.0, 90.0)}
+
+
+@pytest.mark.parametrize("face", sorted(FACE_CENTRES))
+def test_compact_on_board_answer_is_the_package_s(page, face):
+    """The compact view's on-board answer (the EPD's Sun look-up) for the Sun exactly on a face's normal, cube
+    unrotated: the same unique vector, look-up and thesis estimate as the package, and the truth and the error
+    beside it. A "—" there is the thesis's algorithm's answer (e.g. face 1: its thermopile reads the Sun's heat
+    above -202.4 deg C and the face is barred), not a case the browser gets wrong."""
+    az, el = FACE_CENTRES[face]
+    setting = dict(sun_az_deg=az, sun_el_deg=el, yaw_deg=0, pitch_deg=0, roll_deg=0, altitude_km=600)
+    state = page.evaluate("s => document.querySelectorAll('[data-pilsencube-explorer]')[1].explorer.set(s)", setting)
+    scene, _ = body_scene(az, el, 0.0, 0.0, 0.0, 600.0)
+    r = simulate(scene, model="thesis")
+    codes = thesis_codes(r, quantizers_for("thesis", altitude_km=600.0))[0]
+    assert state["codes"]["EPDsun"] == [int(c) for c in codes["EPDsun"]]
+    word = int(pack(codes["EPDsun"]))
+    assert state["unique_vectors"]["EPDsun"] == word
+    want = [int(x[0]) for x in lut.lookup_cdeg(np.array([word]), "thesis")]
+    assert state["decoded_cdeg"]["thesis"]["EPDsun"] == want
+    js = page.evaluate("s => document.querySelectorAll('[data-pilsencube-explorer]')[1].explorer.evaluateMany([s])[0]",
+                       dict(setting, method="thesis"))["estimate"]
+    e = estimate(r, method="thesis", model="thesis", altitude_km=600.0)
+    for key, value in (("sun_az", e.sun_az), ("sun_el", e.sun_el)):
+        got = np.nan if js[key] is None else js[key]
+        assert np.isnan(got) == np.isnan(value) and (np.isnan(got) or abs(got - float(value)) < 1e-9), (key, got, value)
+    text = page.locator("[data-pilsencube-explorer]").nth(1).locator(".pc-onboard").inner_text()
+    assert "true" in text and f"az {state['truth']['sun_az']:.1f}°" in text and "error" in text
+    why = page.locator("[data-pilsencube-explorer]").nth(1).locator(".pc-why").inner_text()
+    if want[0] == lut.UNDEFINED:
+        assert "undetermined" in text and "barred" in why, (text, why)
+
+
+def test_barred_faces_are_marked(page):
+    """A Sun face the thesis's algorithm skips because its thermopile sees the Earth reads "31 (barred)"."""
+    root = page.locator("[data-pilsencube-explorer]").nth(1)
+    page.evaluate("document.querySelectorAll('[data-pilsencube-explorer]')[1].explorer.set("
+                  "{sun_az_deg: 0, sun_el_deg: 0, yaw_deg: 0, pitch_deg: 0, roll_deg: 0, altitude_km: 600})")
+    first = root.locator(".pc-matrix").first.locator("td").first
+    assert first.inner_text() == "31 (barred)" and "Earth" in first.get_attribute("title")
+
+
+def test_no_blank_under_the_sliders(page):
+    """The column under the sliders holds the readings (full) or the on-board answer (compact): beside the cube
+    it ends within 80 px of the cube's bottom (it left ~150 px blank), and the panels follow within 40 px of
+    both, at 1280 and at 390 px (one column: the side's content follows the cube)."""
+    for width in (1280, 390):
+        page.set_viewport_size({"width": width, "height": 1000})
+        for i in range(2):
+            gap = page.evaluate("""i => {
+              const root = document.querySelectorAll('[data-pilsencube-explorer]')[i];
+              const view = root.querySelector('.pc-view').getBoundingClientRect();
+              const side = root.querySelector('.pc-side').getBoundingClientRect();
+              const panels = root.querySelector('.pc-panels').getBoundingClientRect();
+              return [view.bottom - side.bottom, panels.top - Math.max(view.bottom, side.bottom)];
+            }""", i)
+            assert gap[0] < 80 and gap[1] < 40, (width, i, gap)
+    page.set_viewport_size({"width": 1280, "height": 1000})

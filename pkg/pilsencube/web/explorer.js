@@ -463,12 +463,23 @@ export function mount(root, dataText, initial = {}, options = {}) {
   el("text", { class: "pc-legend", x: -155, y: 128, text: "Arrows: Sun (orange), nadir (blue); dashed: Earth's edge" }, svg, SVG);
   el("text", { class: "pc-legend", x: -155, y: 142, text: "Faces: yellow = Sun, blue = albedo, red = Earth's infrared" }, svg, SVG);
   const eclipseNote = el("p", { class: "pc-eclipse" }, view);
+  // Under the sliders (beside the cube): the readings, or in the compact view the on-board answer and the truth.
+  const side = el("div", { class: "pc-side" }, host);
+  const onboard = compact ? el("table", { class: "pc-onboard" }, side) : null, onboardCells = {};
+  if (onboard) {
+    for (const [key, label] of [["board", "on board (look-up)"], ["truth", "true"], ["error", "error"]]) {
+      const tr = el("tr", {}, onboard); el("th", { text: label }, tr); onboardCells[key] = el("td", {}, tr);
+    }
+  }
+  const why = compact ? el("p", { class: "pc-why" }, side) : null;
+  const tvis = String(d.tvis_earth_C).replace("-", "\u2212");  // the thermopile's "sees the Earth" limit, deg C
   const panels = el("div", { class: "pc-panels" }, host);
-  const readTable = el("table", { class: "pc-readings" }, panels);
+  const readTable = el("table", { class: "pc-readings" }, compact ? panels : side);
   const head = el("tr", {}, el("thead", {}, readTable));
   for (const h of ["Face", "EPD (µA)", "BPW (mA)", "TPS (°C)"]) el("th", { text: h }, head);
   const rbody = el("tbody", {}, readTable), cells = [];
   for (let f = 0; f < 6; f++) { const tr = el("tr", {}, rbody); el("th", { text: String(f + 1) }, tr); cells.push([0, 1, 2].map(() => el("td", {}, tr))); }
+  const est = el("table", { class: "pc-estimate" }, panels);
   const codeBox = el("div", { class: "pc-codes" }, panels), codeCells = {};
   for (const name of compact ? ["EPDsun"] : NAMES) {
     const box = el("div", { class: "pc-matrix" }, codeBox);
@@ -477,8 +488,10 @@ export function mount(root, dataText, initial = {}, options = {}) {
     const hr = el("tr", {}, t); el("th", { text: "face" }, hr); el("th", { text: "code" }, hr); el("th", { text: "bits" }, hr);
     for (let f = 0; f < 6; f++) { const tr = el("tr", {}, t); el("th", { text: String(f + 1) }, tr); rows.push([el("td", {}, tr), el("td", { class: "pc-bits" }, tr)]); }
     codeCells[name] = { rows, hex: el("div", { class: "pc-hex" }, box), lut: el("div", { class: "pc-lut" }, box) };
+    if (name.endsWith("sun")) {
+      el("div", { class: "pc-note", text: `barred: its thermopile reads above ${tvis} °C, taken for the Earth` }, box);
+    }
   }
-  const est = el("table", { class: "pc-estimate" }, panels);
   const eh = el("tr", {}, el("thead", {}, est));
   for (const h of ["", "true az, el (°)", "estimated az, el (°)", "error (°)"]) el("th", { text: h }, eh);
   const eb = el("tbody", {}, est), estCells = {};
@@ -523,7 +536,13 @@ export function mount(root, dataText, initial = {}, options = {}) {
     for (let f = 0; f < 6; f++) units.forEach(([k, scale, digits], j) => { setText(cells[f][j], fmt(r.readings[k][f] * scale, digits)); });
     for (const name of Object.keys(codeCells)) {
       const cc = codeCells[name], codes = r.codes[name];
-      codes.forEach((k, f) => { setText(cc.rows[f][0], k === 31 ? "31 (not used)" : String(k)); setText(cc.rows[f][1], k.toString(2).padStart(5, "0")); });
+      const sunMatrix = name.endsWith("sun");
+      codes.forEach((k, f) => {
+        const barred = sunMatrix && k === 31 && r.readings.tps_C[f] > d.tvis_earth_C;
+        setText(cc.rows[f][0], k === 31 ? (barred ? "31 (barred)" : "31 (not used)") : String(k));
+        setAttr(cc.rows[f][0], "title", barred ? `TPS ${fmt(r.readings.tps_C[f])} °C > ${tvis} °C: taken for the Earth` : "");
+        setText(cc.rows[f][1], k.toString(2).padStart(5, "0"));
+      });
       const w = r.unique_vectors[name];
       setText(cc.hex, "0x" + w.toString(16).toUpperCase().padStart(8, "0") + "  " + w.toString(2).padStart(30, "0").replace(/(.{5})(?=.)/g, "$1 "));
       const cdeg = (x) => (x === d.lut.undefined ? "—" : (x / 100).toFixed(2) + "°");
@@ -531,6 +550,21 @@ export function mount(root, dataText, initial = {}, options = {}) {
       setText(cc.lut, `on board (look-up table): azimuth ${cdeg(az)}, elevation ${cdeg(elv)}`);
     }
     const st = jsonable(r, settings);
+    if (onboard) {  // the EPD's Sun look-up (what the satellite sends down) against the true Sun
+      const [az, elv] = r.decoded.thesis.EPDsun, U = d.lut.undefined;
+      const board = az === U || elv === U ? null : [az / 100, elv / 100];
+      setText(onboardCells.board, board ? `az ${fmt(board[0])}°, el ${fmt(board[1])}°` : "undetermined");
+      setText(onboardCells.truth, `az ${fmt(st.truth.sun_az)}°, el ${fmt(st.truth.sun_el)}°`);
+      setText(onboardCells.error, board ? `${fmt(angleBetween(board[0], board[1], r.sun_body))}°` : "—");
+      const lit = [0, 1, 2, 3, 4, 5].filter((f) => dot(d.face_normals[f], r.sun_body) > 1e-9);
+      const barred = lit.filter((f) => r.readings.tps_C[f] > d.tvis_earth_C);
+      const faces = (list) => (list.length > 1 ? "faces " : "face ") + list.map((f) => f + 1).join(", ");
+      setText(why, r.eclipsed ? "The Sun is behind the Earth: no face can see it."
+        : barred.length === lit.length ? `The Sun lights ${faces(lit)}, and none is left for it: a face whose `
+          + `thermopile reads above ${tvis} °C is taken for the Earth and barred from the Sun.`
+        : barred.length ? `Barred from the Sun (thermopile above ${tvis} °C, taken for the Earth): ${faces(barred)}.`
+        : "No face the Sun lights is barred.");
+    }
     setText(estCells.Sun[0], `${fmt(st.truth.sun_az)}, ${fmt(st.truth.sun_el)}`);
     setText(estCells.Sun[1], `${fmt(st.estimate.sun_az)}, ${fmt(st.estimate.sun_el)}`);
     setText(estCells.Sun[2], fmt(st.errors_deg.sun));

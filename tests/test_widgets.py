@@ -92,6 +92,7 @@ def test_display_shows_codes_and_errors(explorer):
     explorer.controls["method"].value = "vector"
     text = explorer.code_text.get_text()
     assert "EPDsun" in text and "TPSalbedo" in text and "0x" in text
+    assert "estimator: vector" in text and "Sun" in text and "Earth" in text  # the static figure shows the errors too
     assert "error" in explorer.text.value and "Sun" in explorer.text.value
 
 

@@ -105,15 +105,18 @@ class CubeExplorer:
     # ------------------------------------------------------------------ drawing
     def _build_figure(self):
         fig = self.figure
-        grid = fig.add_gridspec(3, 3, width_ratios=[1.35, 1, 1], hspace=0.55, wspace=0.35)
+        grid = fig.add_gridspec(3, 3, width_ratios=[1.25, 1, 0.95], hspace=0.55, wspace=0.3, left=0.0, right=0.99,
+                                top=0.95, bottom=0.09)
         self.ax_cube = fig.add_subplot(grid[:, 0], projection="3d")
-        plotting.draw_cube(self.ax_cube, title="cube (body frame)")
-        self.ax_cube.view_init(elev=20, azim=-40)
+        plotting.draw_cube(self.ax_cube, title="cube (body frame)", view=(20, -40))
+        self.ax_cube.set_xlabel("X", labelpad=-2)
+        self.ax_cube.set_ylabel("Y", labelpad=-2)
+        self.ax_cube.set_zlabel("")  # beside the bar charts it ran into their labels
         self.cube_faces = self.ax_cube.collections[0]
         self.sun_line, = self.ax_cube.plot([0, 0], [0, 0], [0, 0], color="orange", lw=2.5, label="Sun")
         self.nadir_line, = self.ax_cube.plot([0, 0], [0, 0], [0, 0], color="tab:blue", lw=2.5, label="nadir")
         self.earth_ring, = self.ax_cube.plot([0], [0], [0], color="tab:blue", lw=1, alpha=0.6, label="Earth's edge")
-        self.ax_cube.legend(loc="lower left", fontsize="small")
+        self.ax_cube.legend(loc="upper left", bbox_to_anchor=(0.0, 1.0), fontsize="small")
         self.ax_bars = [fig.add_subplot(grid[i, 1]) for i in range(3)]
         self.ax_codes = fig.add_subplot(grid[:, 2])
         self.ax_codes.axis("off")
@@ -161,6 +164,16 @@ class CubeExplorer:
         for name, codes in self.codes().items():
             lines.append(f"{name:10s} " + " ".join(f"{int(c):2d}" for c in codes))
             lines.append(f"{'':10s} 0x{int(pack(codes)):08X}")
+        e, s = self.estimate, self.scene
+        lines += ["", f"estimator: {self.values()['method']}", "(az, el)  true         estimated   error"]
+        for body, true_vec, az, el, est_vec in (("Sun", s.sun, e.sun_az, e.sun_el, e.sun_vector),
+                                                ("Earth", s.nadir, e.earth_az, e.earth_el, e.earth_vector)):
+            taz, tel = vector_to_azel(true_vec)
+            err = float(angle_between_deg(est_vec, true_vec))
+            fmt = (lambda x: "  —  " if not np.isfinite(x) else f"{float(x):5.1f}")
+            lines.append(f"{body:5s} {fmt(taz)},{fmt(tel)} {fmt(az)},{fmt(el)} {fmt(err)}°")
+        if bool(s.eclipsed):
+            lines.append("(Sun in eclipse)")
         return "\n".join(lines)
 
     def _summary_html(self):

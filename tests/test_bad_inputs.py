@@ -129,3 +129,118 @@ def test_empty_times_give_empty_states():
     for o in (orbit.example_orbit(), orbit.CircularOrbit(600.0, 97.0, 0.0, EPOCH)):
         r, v = o.state(empty)
         assert r.shape == v.shape == (0, 3)
+
+
+def test_empty_times_give_empty_scenes_tracks_and_motions():
+    empty, o = orbit.as_times([]), orbit.example_orbit()
+    assert orbit.body_scenes(o, orbit.nadir_pointing, empty).shape == (0,)
+    assert orbit.body_scenes(o, Rotation.identity(), empty).shape == (0,)
+    lat, lon = orbit.ground_track(o, empty)
+    assert lat.shape == lon.shape == (0,)
+    motion = orbit.rigid_body_motion(empty, [0.1, 0.0, 0.0])
+    assert len(motion.rotation) == 0 and motion.omega_rad_s.shape == (0, 3)
+
+
+# ----------------------------------------------------------------- 8. rigid_body_motion's cost
+@pytest.mark.parametrize("omega, duration", [([1.0, 0.0, 0.0], 6 * 3600.0), ([300.0, 0.0, 0.0], 600.0)])
+def test_rigid_body_motion_refuses_motions_beyond_its_cost_bound(omega, duration):
+    begin = time.perf_counter()
+    with pytest.raises(ValueError, match="omega0_rad_s over t could turn the cube"):
+        orbit.rigid_body_motion(orbit.time_range(EPOCH, duration, 60.0), omega)
+    assert time.perf_counter() - begin < 0.5
+
+
+def test_rigid_body_motion_bound_counts_the_inertia_ratio():
+    # |w| grows up to |w0| I_max / I_min when the body rate moves to the axis of least inertia.
+    t = orbit.time_range(EPOCH, 3600.0, 60.0)
+    orbit.rigid_body_motion(t, [2.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="MAX_ROTATION_RAD"):
+        orbit.rigid_body_motion(t, [2.0, 0.0, 0.0], inertia_kg_m2=[1e-3, 2e-3, 1e-2])
+
+
+@pytest.mark.parametrize("name, value", [("rtol", 0.0), ("atol", -1.0), ("rtol", np.nan)])
+def test_rigid_body_motion_refuses_bad_tolerances(name, value):
+    with pytest.raises(ValueError, match=name):
+        orbit.rigid_body_motion(orbit.time_range(EPOCH, 60.0, 10.0), [0.1, 0.0, 0.0], **{name: value})
+
+
+# -------------------------------------------------------------------- 9. CircularOrbit's elements
+@pytest.mark.parametrize("kwargs, message", [
+    ({"inclination_deg": 200.0}, "inclination_deg must be within"), ({"inclination_deg": -1.0}, "inclination_deg"),
+    ({"inclination_deg": np.nan}, "inclination_deg must be one finite"), ({"raan_deg": np.nan}, "raan_deg"),
+    ({"raan_deg": np.inf}, "raan_deg"), ({"latitude_argument_deg": np.nan}, "latitude_argument_deg"),
+    ({"altitude_km": "six hundred"}, "altitude_km must be a real number"), ({"altitude_km": np.nan}, "altitude_km"),
+    ({"raan_deg": "north"}, "raan_deg must be a real"), ({"inclination_deg": [97.0, 98.0]}, "inclination_deg must be one"),
+    ({"epoch": 0}, "t must be numpy.datetime64"),
+])
+def test_circular_orbit_checks_every_element(kwargs, message):
+    elements = {"altitude_km": 600.0, "inclination_deg": 97.0, "raan_deg": 10.0, "epoch": EPOCH, **kwargs}
+    with pytest.raises(ValueError, match=message):
+        orbit.CircularOrbit(**elements)
+
+
+# ------------------------------------------------------------- 10. degenerate attitude inputs
+@pytest.mark.parametrize("sun_sigma, nadir_sigma", [(1e-200, 1.0), (1.0, 1e-200), (1e200, 1.0), (1e-200, 1e200),
+                                                    (1e-200, 1e-200), (1e200, 1e200)])
+def test_full_attitude_with_extreme_sigmas_is_the_limit_of_small_ones(sun_sigma, nadir_sigma):
+    sun_body, nadir_body, sun_ref, nadir_ref = [1, 0, 0], [0.2, 0.1, -1], [1, 0, 0], [0, 0, -1]
+    extreme = orbit.full_attitude(sun_body, nadir_body, sun_ref, nadir_ref, sun_sigma, nadir_sigma)
+    # The same ratio of sigmas in an ordinary range gives the same rotation.
+    ratio = np.clip(np.log10(sun_sigma) - np.log10(nadir_sigma), -30, 30)
+    plain = orbit.full_attitude(sun_body, nadir_body, sun_ref, nadir_ref, 10.0**ratio, 1.0)
+    assert orbit.attitude_error_deg(extreme, plain) == pytest.approx([0, 0, 0], abs=1e-9)
+
+
+def test_nan_rotations_are_refused_by_pointing_and_scenes():
+    undetermined = orbit.full_attitude([np.nan, 0, 0], [0, 0, -1], [1, 0, 0], [0, 0, -1])
+    assert np.all(np.isnan(undetermined.as_quat()))
+    o, t = orbit.example_orbit(), orbit.time_range(orbit.example_orbit().epoch, 30.0, 10.0)
+    with pytest.raises(ValueError, match="rotation is undetermined"):
+        orbit.inertial_pointing(undetermined, t)
+    with pytest.raises(ValueError, match="attitude is undetermined"):
+        orbit.body_scenes(o, undetermined, t)
+    some = orbit.full_attitude(np.array([[1, 0, 0], [np.nan, 0, 0], [0, 1, 0]]), [0, 0, -1], [1, 0, 0], [0, 0, -1])
+    with pytest.raises(ValueError, match="at 1 of 3 rotations"):
+        orbit.body_scenes(o, some, t)
+    with pytest.raises(ValueError, match="rotation must be one scipy Rotation"):
+        orbit.inertial_pointing(np.eye(3), t)
+
+
+def test_covariance_of_a_parallel_row_is_nan_and_the_others_unchanged():
+    sun = np.array([[1.0, 0, 0], [0, 0, 1.0], [0, 1.0, 0], [0, 1.0, 0]])
+    nadir = np.array([[0, 0, -1.0], [0, 0, -1.0], [0, 0, -1.0], [0, 0, -1.0]])
+    sigma = np.array([0.1, 0.1, 0.1, 0.0])
+    cov = orbit.attitude_covariance_rad2(sun, nadir, sigma, 1.0)
+    assert np.all(np.isnan(cov[[1, 3]])) and np.all(np.isfinite(cov[[0, 2]]))
+    np.testing.assert_array_equal(cov[0], orbit.attitude_covariance_rad2(sun[0], nadir[0], 0.1, 1.0))
+    with pytest.raises(ValueError, match="sun_sigma_deg must be a real"):
+        orbit.attitude_covariance_rad2(sun, nadir, "wide", 1.0)
+
+
+# ------------------------------------------------------------------ 6. extreme vector lengths
+@pytest.mark.parametrize("scale", [1e300, 1e-300, 5e-324 * 4, 1e200, 1e-200])
+def test_angle_between_parallel_vectors_of_any_length(scale):
+    u = np.array([1.0, 1.0, 0.0]) * scale
+    assert pc.geometry.angle_between_deg(u, u) == pytest.approx(0.0, abs=1e-5)
+    assert pc.evaluate.angular_error_deg(u, np.array([0.0, 0.0, 1.0]) * scale) == pytest.approx(90.0)
+
+
+def test_angle_between_keeps_unit_inputs_exact_and_nan_for_zero():
+    rng = np.random.default_rng(3)
+    u = pc.geometry.as_unit_vectors(rng.normal(size=(50, 3)))
+    v = rng.normal(size=(50, 3))
+    expected = np.degrees(np.arccos(np.clip(np.sum(u * (v / np.linalg.norm(v, axis=-1, keepdims=True)), -1), -1, 1)))
+    np.testing.assert_array_equal(pc.geometry.angle_between_deg(u, v), expected)
+    assert np.isnan(pc.geometry.angle_between_deg([1.0, 0, 0], [0.0, 0, 0]))
+    with pytest.raises(ValueError, match="v must have shape"):
+        pc.geometry.angle_between_deg([1.0, 0, 0], [1.0, 0])
+
+
+@pytest.mark.parametrize("length", [1e200, 1e-200, 1e300, 1e-310])
+@pytest.mark.parametrize("solver", [orbit.full_attitude, orbit.triad])
+def test_full_attitude_and_triad_take_any_length(length, solver):
+    truth = Rotation.from_euler("xyz", [10, -20, 30], degrees=True)
+    sun_ref, nadir_ref = np.array([0.3, 0.9, 0.1]), np.array([0.2, -0.1, -1.0])
+    sun_body, nadir_body = truth.inv().apply(sun_ref) * length, truth.inv().apply(nadir_ref) * min(length, 1 / length)
+    found = solver(sun_body, nadir_body, sun_ref, nadir_ref)
+    assert np.all(np.abs(orbit.attitude_error_deg(found, truth)) < 1e-9)

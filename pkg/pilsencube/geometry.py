@@ -71,6 +71,25 @@ def as_unit_vectors(v, name="v"):
     return scaled / np.linalg.norm(scaled, axis=-1, keepdims=True)
 
 
+def normalised_or_nan(v):
+    """Vectors (..., 3) divided by their length; NaN where the length is zero or a component not finite.
+
+    Lengths whose square overflows or underflows (1e+-200, subnormals) are divided by their largest
+    component first; all others exactly as ``v / |v|``.
+    """
+    v = np.asarray(v, dtype=float)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore", under="ignore"):
+        norm = np.linalg.norm(v, axis=-1, keepdims=True)
+        unit = np.where(norm > 0, v / norm, np.nan)
+        extreme = ~((norm > 1e-150) & (norm < 1e150)) & np.all(np.isfinite(v), axis=-1, keepdims=True)
+        if np.any(extreme):
+            scale = np.max(np.abs(v), axis=-1, keepdims=True)
+            scaled = v / np.where(scale > 0, scale, 1.0)
+            rescaled = np.where(scale > 0, scaled / np.linalg.norm(scaled, axis=-1, keepdims=True), np.nan)
+            unit = np.where(extreme, rescaled, unit)
+    return unit
+
+
 def azel_to_vector(az_deg, el_deg):
     """Unit vector in the body frame for azimuth and elevation.
 
@@ -248,16 +267,29 @@ def angle_between_deg(u, v):
     Parameters
     ----------
     u : array_like, shape (..., 3)
-        Unit vectors (an estimate's directions); NaN components propagate to a NaN angle.
+        An estimate's directions: unit vectors are used as they are, others normalised; NaN components
+        propagate to a NaN angle.
     v : array_like, shape (..., 3)
-        Directions of any non-zero length (normalised here). Broadcast against ``u``.
+        Directions of any non-zero finite length, 1e-300 to 1e300 (normalised here). Broadcast against ``u``.
 
     Returns
     -------
     ndarray, shape (...)
-        The angle in [0, 180] deg, NaN where ``u`` is NaN.
+        The angle in [0, 180] deg, NaN where ``u`` is NaN or either vector has zero length.
+
+    Raises
+    ------
+    ValueError
+        If ``u`` or ``v`` is not real numbers or their last axis is not 3.
     """
-    u = np.asarray(u, dtype=float)
-    v = np.asarray(v, dtype=float)
-    v = v / np.linalg.norm(v, axis=-1, keepdims=True)
+    u, v = as_float_array(u, "u"), as_float_array(v, "v")
+    for name, value in (("u", u), ("v", v)):
+        if value.ndim == 0 or value.shape[-1] != 3:
+            raise ValueError(f"{name} must have shape (..., 3), got {value.shape}")
+    with np.errstate(invalid="ignore", over="ignore"):
+        off_unit = ~(np.abs(np.linalg.norm(u, axis=-1, keepdims=True) - 1.0) <= 1e-12) & np.all(np.isfinite(u), -1,
+                                                                                               keepdims=True)
+    if np.any(off_unit):
+        u = np.where(off_unit, normalised_or_nan(u), u)
+    v = normalised_or_nan(v)
     return np.degrees(np.arccos(np.clip(np.sum(u * v, axis=-1), -1, 1)))

@@ -28,7 +28,7 @@ from scipy.integrate import solve_ivp
 from scipy.spatial.transform import Rotation
 
 from .constants import ASTRONOMICAL_UNIT_M, EARTH_ALBEDO, EARTH_RADIUS_M, EARTH_TEMPERATURE_K, SUN_RADIUS_M
-from .geometry import as_float_array
+from .geometry import as_float_array, normalised_or_nan
 from .scene import Scene
 
 #: The Earth's gravitational parameter GM, m^3/s^2 (IERS Conventions 2010, TT-compatible value).
@@ -204,6 +204,12 @@ class CircularOrbit:
         UTC time at which the cube is at argument of latitude ``latitude_argument_deg``.
     latitude_argument_deg : float
         Angle from the ascending node along the orbit at ``epoch``, deg.
+
+    Raises
+    ------
+    ValueError
+        Naming the field: an altitude outside (0, 1e6] km, an inclination outside [0, 180] deg, a
+        value that is not one finite number, an epoch that is not a time.
     """
 
     altitude_km: float
@@ -213,8 +219,12 @@ class CircularOrbit:
     latitude_argument_deg: float = 0.0
 
     def __post_init__(self):
-        if not 0 < float(self.altitude_km) <= 1e6:
+        if not 0 < _finite_number(self.altitude_km, "altitude_km") <= 1e6:
             raise ValueError("altitude_km must be within (0, 1e6] km")
+        if not 0 <= _finite_number(self.inclination_deg, "inclination_deg") <= 180:
+            raise ValueError(f"inclination_deg must be within [0, 180] deg, got {self.inclination_deg!r}")
+        _finite_number(self.raan_deg, "raan_deg")
+        _finite_number(self.latitude_argument_deg, "latitude_argument_deg")
         object.__setattr__(self, "epoch", as_times(self.epoch)[()])
 
     @property
@@ -461,6 +471,8 @@ def ground_track(orbit, t):
     from skyfield.positionlib import Geocentric  # noqa: PLC0415
 
     times = as_times(t)
+    if times.size == 0:
+        return np.zeros(times.shape), np.zeros(times.shape)
     flat = times.reshape(-1)
     r, _ = orbit.state(flat)
     position = Geocentric(r.T / ASTRONOMICAL_UNIT_M, t=skyfield_time(flat), center=399)
@@ -612,12 +624,19 @@ def eclipse_fraction(altitude_km, beta_deg, shadow="cylindrical", method="analyt
         ``"sampled"``: a :class:`CircularOrbit` (polar, the Sun fixed at ``beta_deg`` from its plane and
         1 AU away) sampled at ``samples`` equal steps over one period through :func:`sunlit_fraction`.
     samples : int
-        Steps per orbit for ``"sampled"`` (default 5760: about 1 s at 600 km).
+        Steps per orbit for ``"sampled"``, a whole number within [100, 1e7] (default 5760: about 1 s at
+        600 km); the answer's resolution is 1 / samples.
 
     Returns
     -------
     ndarray
         In [0, 1), shape of the broadcast inputs.
+
+    Raises
+    ------
+    ValueError
+        For an altitude outside (0, 1e6] km (as :class:`CircularOrbit`: the formulae take the Sun far
+        beyond the orbit), a beta outside [-90, 90] deg, or ``samples`` not a whole number in range.
     """
     if shadow not in SHADOWS:
         raise ValueError(f"shadow must be one of {SHADOWS}, got {shadow!r}")
@@ -625,11 +644,15 @@ def eclipse_fraction(altitude_km, beta_deg, shadow="cylindrical", method="analyt
         raise ValueError(f"method must be 'analytic' or 'sampled', got {method!r}")
     h = as_float_array(altitude_km, "altitude_km")
     beta = np.radians(np.abs(as_float_array(beta_deg, "beta_deg")))
-    if not np.all(np.isfinite(h)) or np.any(h <= 0) or not np.all(np.isfinite(beta)) or np.any(beta > np.pi / 2):
-        raise ValueError("altitude_km must be > 0 and beta_deg within [-90, 90]")
+    if (not np.all(np.isfinite(h)) or np.any(h <= 0) or np.any(h > 1e6) or not np.all(np.isfinite(beta))
+            or np.any(beta > np.pi / 2)):
+        raise ValueError("altitude_km must be within (0, 1e6] km and beta_deg within [-90, 90]")
     h, beta = np.broadcast_arrays(h, beta)
     if method == "sampled":
-        return _eclipse_fraction_sampled(h, beta, shadow, int(samples))
+        count = _finite_number(samples, "samples") if not isinstance(samples, bool) else 0.5
+        if count != int(count) or not 100 <= count <= 1e7:
+            raise ValueError(f"samples must be a whole number within [100, 1e7], got {samples!r}")
+        return _eclipse_fraction_sampled(h, beta, shadow, int(count))
     r = EARTH_RADIUS_M + 1e3 * h
     if shadow == "cylindrical":
         with np.errstate(divide="ignore"):
@@ -711,6 +734,11 @@ class RigidBodyMotion:
         return self.rotation
 
 
+#: The most a :func:`rigid_body_motion` call integrates: |w0| (I_max / I_min) times the span, rad (3200 turns;
+#: a day at 0.14 rad/s is 12 000 rad).
+MAX_ROTATION_RAD = 2e4
+
+
 def rigid_body_motion(t, omega0_rad_s, initial=None, inertia_kg_m2=CUBE_INERTIA_KG_M2, rtol=1e-12, atol=1e-14):
     """Torque-free rigid-body motion: Euler's equations and quaternion kinematics (GCRS).
 
@@ -736,8 +764,20 @@ def rigid_body_motion(t, omega0_rad_s, initial=None, inertia_kg_m2=CUBE_INERTIA_
     Returns
     -------
     RigidBodyMotion
+        Empty (no rotations) for an empty ``t``.
+
+    Raises
+    ------
+    ValueError
+        For times not increasing, rates not 3 finite numbers, an ``initial`` that is not one determined
+        rotation, bad inertia or tolerances, and motions that would turn through more than
+        :data:`MAX_ROTATION_RAD` (the integrator's cost grows with the turns: ~0.3 ms a radian, so the
+        bound keeps a call within seconds; split a longer motion, each part starting where the last ended).
     """
     times = as_times(t).reshape(-1)
+    if times.size == 0:
+        return RigidBodyMotion(times, Rotation.from_quat(np.zeros((0, 4))), np.zeros((0, 3)),
+                               _inertia_matrix(inertia_kg_m2))
     seconds = seconds_since(times, times[0])
     if times.size > 1 and np.any(np.diff(seconds) <= 0):
         raise ValueError("t must be strictly increasing")
@@ -746,7 +786,21 @@ def rigid_body_motion(t, omega0_rad_s, initial=None, inertia_kg_m2=CUBE_INERTIA_
     omega0 = as_float_array(omega0_rad_s, "omega0_rad_s")
     if omega0.shape != (3,) or not np.all(np.isfinite(omega0)):
         raise ValueError("omega0_rad_s must be 3 finite rates, rad/s")
+    for name, value in (("rtol", rtol), ("atol", atol)):
+        if not _finite_number(value, name) > 0:
+            raise ValueError(f"{name} must be > 0, got {value!r}")
+    if initial is not None and (not isinstance(initial, Rotation) or not initial.single):
+        raise ValueError("initial must be one scipy Rotation (body -> GCRS at t[0]), got "
+                         + (f"{len(initial)} rotations" if isinstance(initial, Rotation) else type(initial).__name__))
     q0 = (Rotation.identity() if initial is None else initial).as_quat()
+    if not np.all(np.isfinite(q0)):
+        raise ValueError("initial is undetermined (a NaN quaternion, as full_attitude returns for undetermined scenes)")
+    # Without torque |I w| is constant, so |w| never exceeds |w0| I_max / I_min.
+    moments = np.linalg.eigvalsh(inertia)
+    turn_rad = float(np.linalg.norm(omega0)) * moments[-1] / moments[0] * seconds[-1]
+    if turn_rad > MAX_ROTATION_RAD:
+        raise ValueError(f"rigid_body_motion: omega0_rad_s over t could turn the cube through {turn_rad:.3g} rad, "
+                         f"more than MAX_ROTATION_RAD = {MAX_ROTATION_RAD:g}: split t into shorter parts")
 
     (i00, i01, i02), (i10, i11, i12), (i20, i21, i22) = inertia.tolist()
     (j00, j01, j02), (j10, j11, j12), (j20, j21, j22) = inverse.tolist()
@@ -826,9 +880,21 @@ def sun_pointing(orbit, t):
 
 
 def inertial_pointing(rotation, t):
-    """The same body -> GCRS rotation at every time of ``t``: a cube held fixed among the stars."""
-    n = as_times(t).size
-    return Rotation.from_quat(np.tile(rotation.as_quat().reshape(-1, 4)[0], (n, 1)))
+    """The same body -> GCRS rotation at every time of ``t``: a cube held fixed among the stars.
+
+    Raises
+    ------
+    ValueError
+        If ``rotation`` is not one scipy Rotation, or is undetermined (a NaN quaternion, as
+        :func:`full_attitude` returns for undetermined scenes).
+    """
+    if not isinstance(rotation, Rotation) or not rotation.single:
+        raise ValueError("rotation must be one scipy Rotation, got "
+                         + (f"{len(rotation)} rotations" if isinstance(rotation, Rotation) else type(rotation).__name__))
+    quat = rotation.as_quat()
+    if not np.all(np.isfinite(quat)):
+        raise ValueError("rotation is undetermined (a NaN quaternion): a cube cannot be held there")
+    return Rotation.from_quat(np.tile(quat, (as_times(t).size, 1)))
 
 
 def reference_vectors(orbit, t):
@@ -861,11 +927,24 @@ def body_scenes(orbit, attitude, t, albedo=EARTH_ALBEDO, earth_temperature_K=EAR
     pilsencube.Scene
         Batch shape ``(len(t),)``: ``sun`` (from the cube to the Sun, parallax included) and ``nadir``
         rotated into the body frame, ``altitude_km`` above the mean Earth radius.
+
+    Raises
+    ------
+    ValueError
+        If ``attitude`` is not a Rotation (or a function returning one), holds a rotation count other
+        than one or ``len(t)``, or holds undetermined (NaN) rotations.
     """
     times = as_times(t).reshape(-1)
     rotation = attitude(orbit, times) if callable(attitude) else attitude
     if not isinstance(rotation, Rotation):
         raise ValueError(f"attitude must be a Rotation or a function returning one, got {type(rotation).__name__}")
+    undetermined = ~np.all(np.isfinite(rotation.as_quat()), axis=-1)
+    if np.any(undetermined):
+        raise ValueError(f"attitude is undetermined (NaN quaternions) at {np.count_nonzero(undetermined)} of "
+                         f"{np.size(undetermined)} rotations (full_attitude's answer where the Sun or nadir is unknown)")
+    if times.size == 0:
+        return Scene(sun=np.zeros((0, 3)), nadir=np.zeros((0, 3)), altitude_km=np.zeros(0), albedo=albedo,
+                     earth_temperature_K=earth_temperature_K)
     r, _ = orbit.state(times)
     sun_ref, nadir_ref = _reference_vectors(r, times)
     to_body = rotation.inv()
@@ -883,9 +962,7 @@ def _unit_or_nan(v, name):
     v = as_float_array(v, name)
     if v.ndim == 0 or v.shape[-1] != 3:
         raise ValueError(f"{name} must have shape (..., 3), got {v.shape}")
-    norm = np.linalg.norm(v, axis=-1, keepdims=True)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(norm > 0, v / norm, np.nan)
+    return normalised_or_nan(v)  # any length: 1e+-200 too
 
 
 def _rotation_with_nan(matrices, valid):
@@ -935,7 +1012,8 @@ def full_attitude(sun_body, nadir_body, sun_ref, nadir_ref, sun_sigma_deg=None, 
         The same directions in the reference frame (e.g. GCRS: :func:`reference_vectors`). Broadcast.
     sun_sigma_deg, nadir_sigma_deg : array_like, optional
         One-axis standard deviation of each measured direction, deg (each of the two components
-        perpendicular to it). Both or neither.
+        perpendicular to it), any positive finite value (1e-200 too). Both or neither; a scene with a
+        sigma <= 0 or not finite is undetermined.
 
     Returns
     -------
@@ -955,10 +1033,17 @@ def full_attitude(sun_body, nadir_body, sun_ref, nadir_ref, sun_sigma_deg=None, 
                                      as_float_array(nadir_sigma_deg, "nadir_sigma_deg"))
         sigmas = [np.broadcast_to(s, shape).reshape(-1) for s in sigmas]
         valid = valid & (sigmas[0] > 0) & (sigmas[1] > 0) & np.isfinite(sigmas[0]) & np.isfinite(sigmas[1])
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore", under="ignore"):
             w_sun, w_nadir = (np.where(valid, 1.0 / np.radians(s) ** 2, 0.0) for s in sigmas)
-        scale = np.where(valid, w_sun + w_nadir, 1.0)
-        w_sun, w_nadir = np.where(valid, w_sun / scale, 1.0), np.where(valid, w_nadir / scale, 1.0)
+            scale = np.where(valid, w_sun + w_nadir, 1.0)
+            w_sun, w_nadir = np.where(valid, w_sun / scale, 1.0), np.where(valid, w_nadir / scale, 1.0)
+            # Sigmas whose inverse squares overflow or vanish (1e-200, 1e200 deg): the same weights from
+            # their ratio, q = sigma_sun / sigma_nadir.
+            extreme = valid & ~(np.isfinite(scale) & (scale > 0) & np.isfinite(w_sun) & np.isfinite(w_nadir))
+            if np.any(extreme):
+                q = sigmas[0] / sigmas[1]
+                w_sun = np.where(extreme, 1.0 / (1.0 + q**2), w_sun)
+                w_nadir = np.where(extreme, 1.0 / (1.0 + q ** -2.0), w_nadir)
     return _shaped(_rotation_with_nan(_two_vector_wahba(sb, nb, sr, nr, w_sun, w_nadir, valid), valid), shape)
 
 
@@ -1035,13 +1120,33 @@ def attitude_covariance_rad2(sun_ref, nadir_ref, sun_sigma_deg, nadir_sigma_deg)
     Returns
     -------
     ndarray, shape (..., 3, 3)
+        NaN for a scene the two directions do not determine: Sun parallel to nadir, a zero or NaN
+        vector, a sigma <= 0 or not finite (the others are unaffected).
+
+    Raises
+    ------
+    ValueError
+        If an argument is not real numbers, or the vectors' last axis is not 3, or they do not broadcast.
     """
     vectors = [_unit_or_nan(v, name) for v, name in ((sun_ref, "sun_ref"), (nadir_ref, "nadir_ref"))]
+    sigmas = [as_float_array(s, name) for s, name in ((sun_sigma_deg, "sun_sigma_deg"),
+                                                       (nadir_sigma_deg, "nadir_sigma_deg"))]
     information = 0.0
-    for v, sigma in zip(vectors, (sun_sigma_deg, nadir_sigma_deg)):
-        projector = np.eye(3) - v[..., :, None] * v[..., None, :]
-        information = information + projector / np.radians(np.asarray(sigma, dtype=float))[..., None, None] ** 2
-    return np.linalg.inv(information)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for v, sigma in zip(vectors, sigmas):
+            projector = np.eye(3) - v[..., :, None] * v[..., None, :]
+            information = information + projector / np.radians(sigma)[..., None, None] ** 2
+    information = np.asarray(information)
+    bad = ~np.all(np.isfinite(information), axis=(-2, -1))
+    for sigma in sigmas:
+        bad = bad | ~(np.broadcast_to(sigma, bad.shape) > 0)
+    safe = np.where(bad[..., None, None], np.eye(3), information)
+    scale = np.sqrt(np.abs(np.diagonal(safe, axis1=-2, axis2=-1)))
+    scale = np.where(scale > 0, scale, 1.0)
+    with np.errstate(over="ignore", invalid="ignore"):
+        singular = bad | ~(np.linalg.cond(safe / scale[..., :, None] / scale[..., None, :]) <= 1e12)
+    covariance = np.linalg.inv(np.where(singular[..., None, None], np.eye(3), information))
+    return np.where(singular[..., None, None], np.nan, covariance)
 
 
 def attitude_error_deg(estimated, true):

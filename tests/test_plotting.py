@@ -254,6 +254,12 @@ def test_table_c1_currents():
     for ax in fig.axes:
         assert len(ax.get_lines()) == 2 and ax.get_yscale() == "log"
         _unit(ax.get_ylabel(), "A")
+        for line in ax.get_lines():  # a zero current is left out, not clipped into a plunge off the axis
+            y = np.asarray(line.get_ydata(), dtype=float)
+            assert np.all(y[np.isfinite(y)] >= ax.get_ylim()[0])
+        assert ax.get_xlim()[1] >= 90
+    for ax in fig.axes[1::2]:  # the Sun panels say where their zero went
+        assert any("0 A at 90°" in t.get_text() for t in ax.texts)
 
 
 def test_table_c2_snr():
@@ -290,6 +296,12 @@ def test_proposed_circuit(proposed):
     for line in volts.get_lines()[:5]:  # the proposed circuit keeps every reading inside the ADC's range
         y = line.get_ydata()
         assert np.all((y >= 0) & (y <= proposed.adc.reference_V))
+    # One colour and style per detector and source, the same in both panels.
+    look = [{line.get_label().split(" (")[0]: (line.get_color(), line.get_linestyle()) for line in ax.get_lines()}
+            for ax in (snr, volts)]
+    for label in ("EPD sun", "EPD albedo", "BPW sun", "BPW albedo", "TPS Earth"):
+        assert look[0][label] == look[1][label], label
+    assert len({look[0][label] for label in look[0]}) == 5
 
 
 def test_angle_uncertainty(proposed):

@@ -226,13 +226,16 @@ def noise_budget_bars(budgets, ax=None, terms=None, title=""):
 
 
 def adc_voltage_vs_angle(angle_deg, curves, reference_V, ax=None, title=""):
-    """Voltage at the ADC against angle for several signal paths, with the ADC's range shaded."""
+    """Voltage at the ADC against angle for several signal paths, with the ADC's range shaded (grey).
+
+    ``curves`` maps a label to ``(volts, style)`` or ``(volts, style, color)``.
+    """
     ax = _axes(ax)
-    for label, (volts, style) in curves.items():
-        ax.plot(angle_deg, volts, style, label=label)
-    ax.axhspan(0, reference_V, color="tab:green", alpha=0.08, label="ADC range")
-    ax.axhline(reference_V, color="tab:green", lw=0.8)
-    ax.axhline(0, color="tab:green", lw=0.8)
+    for label, (volts, style, *color) in curves.items():
+        ax.plot(angle_deg, volts, style, label=label, **({"color": color[0]} if color else {}))
+    ax.axhspan(0, reference_V, color="0.5", alpha=0.1, label="ADC range")
+    ax.axhline(reference_V, color="0.4", lw=0.8)
+    ax.axhline(0, color="0.4", lw=0.8)
     ax.set_xlabel("angle (°)")
     ax.set_ylabel("voltage at the ADC (V)")
     ax.set_title(title)
@@ -576,9 +579,18 @@ def table_c1_currents(physical=None):
     physical = c1_physical_currents_A() if physical is None else physical
     fig, axes = plt.subplots(4, 1, figsize=(BOOK_WIDTH_IN, 11))  # stacked: each panel the column's width
     for ax, key in zip(axes.flat, [("EPD", "albedo"), ("EPD", "sun"), ("BPW", "albedo"), ("BPW", "sun")]):
-        currents_vs_angle(td.C1_CURRENT_A[key], physical[key], ax=ax, title=f"{key[0]} {key[1]}")
+        # A log axis has no 0: a zero current (the Sun at 90 deg) is left out of the line, not drawn as a plunge.
+        thesis, model = (np.where(np.asarray(c) > 0, c, np.nan) for c in (td.C1_CURRENT_A[key], physical[key]))
+        currents_vs_angle(thesis, model, ax=ax, title=f"{key[0]} {key[1]}")
+        ax.set_xlim(-4.5, 94.5)  # every panel 0-90 deg, whether or not its last point is drawn
         if key[1] == "sun":
-            ax.set_ylim(td.C1_CURRENT_A[key][-2] / 3, None)
+            bottom = td.C1_CURRENT_A[key][-2] / 3
+            ax.set_ylim(bottom, None)
+            zero = [a for a, t, m in zip(td.C1_ANGLE_DEG, td.C1_CURRENT_A[key], physical[key]) if t <= 0 and m <= 0]
+            if zero:
+                ax.annotate(f"both 0 A at {zero[0]:.0f}°\n(off the log axis)", xy=(zero[0], bottom),
+                            xytext=(zero[0] - 12, bottom * 2), ha="right", va="center", fontsize=9,
+                            annotation_clip=False, arrowprops={"arrowstyle": "->", "color": "0.3"})
     fig.tight_layout()
     return fig
 
@@ -669,27 +681,27 @@ def proposed_circuit(electronics, angle_deg=SWEEP_90_DEG, currents=None):
     angle = np.asarray(angle_deg, dtype=float)
     currents = c1_physical_currents_A(angle) if currents is None else currents
     p = electronics
+    # One colour per detector, one line style per source, the same in both panels.
+    styles = {("EPD", "sun"): ("-", COLORS["epd"]), ("EPD", "albedo"): ("--", COLORS["epd"]),
+              ("BPW", "sun"): ("-", COLORS["bpw"]), ("BPW", "albedo"): ("--", COLORS["bpw"])}
     fig, axes = plt.subplots(2, 1, figsize=(BOOK_WIDTH_IN, 8.5))
-    for name, style in (("EPD", "-"), ("BPW", "--")):
-        ch = p.channel(name.lower())
-        for source, color in (("sun", "tab:orange"), ("albedo", "tab:blue")):
-            current = currents[(name, source)]
-            total = noise.noise_budget(name, current, electronics=p)["total"]
-            axes[0].plot(angle, noise.snr_db(ch.input_voltage_V(current), total), style, color=color,
-                         label=f"{name} {source}")
+    for (name, source), (style, color) in styles.items():
+        current = currents[(name, source)]
+        total = noise.noise_budget(name, current, electronics=p)["total"]
+        axes[0].plot(angle, noise.snr_db(p.channel(name.lower()).input_voltage_V(current), total), style,
+                     color=color, label=f"{name} {source}")
     tps_out = det.tps_output_for_temperature_V(_earth_only_tps_C(angle, "physical"))
     tps_signal = tps_out - det.tps_output_for_temperature_V(-272.0)  # above the output for empty space
     seen = tps_signal > 0
     axes[0].plot(angle[seen], noise.snr_db(tps_signal[seen], noise.noise_budget("TPS", electronics=p)["total"]),
-                 color="tab:red", label="TPS Earth (above space)")
+                 ":", color=COLORS["tps"], label="TPS Earth (signal above space)")
     axes[0].set_xlabel("angle (°)")
     axes[0].set_ylabel("SNR of one averaged reading (dB)")
     axes[0].set_title("Proposed circuit: SNR")
     axes[0].legend(fontsize=9)
     axes[0].grid(alpha=0.3)
-    curves = {f"{n} {s}": (p.channel(n.lower()).adc_voltage_V(currents[(n, s)]), "-" if n == "EPD" else "--")
-              for n in ("EPD", "BPW") for s in ("sun", "albedo")}
-    curves["TPS Earth"] = (p.tps.adc_voltage_V(tps_out), "-")
+    curves = {f"{n} {s}": (p.channel(n.lower()).adc_voltage_V(currents[(n, s)]), *styles[n, s]) for n, s in styles}
+    curves["TPS Earth"] = (p.tps.adc_voltage_V(tps_out), ":", COLORS["tps"])
     adc_voltage_vs_angle(angle, curves, p.adc.reference_V, ax=axes[1], title="Proposed circuit: voltage at the ADC")
     fig.tight_layout()
     return fig

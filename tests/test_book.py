@@ -236,6 +236,53 @@ def test_code_fits_the_column(server, browser, page_path):
         f"{scroll} > {client} px: {line.strip()[:100]}" for scroll, client, line in wide)
 
 
+# Every table of the article: its own width, the width of the box it scrolls in (the innermost one that
+# clips or scrolls), that box's overflow, whether a hint line stands above the box, and any "nan" cell.
+TABLES_JS = """() => {
+    const article = document.querySelector('article.bd-article') || document.querySelector('article');
+    if (!article) return [];  // index.html: a redirect
+    const right = article.getBoundingClientRect().right - parseFloat(getComputedStyle(article).paddingRight);
+    return [...article.querySelectorAll('table')].filter(t => t.offsetParent !== null).map(t => {
+        let box = t.parentElement;
+        while (box !== article && getComputedStyle(box).overflowX === 'visible') box = box.parentElement;
+        const hint = box.previousElementSibling;
+        return {head: t.innerText.slice(0, 60).replace(/\\s+/g, ' '),
+                tableRight: t.getBoundingClientRect().right, columnRight: right,
+                scrollWidth: box.scrollWidth, clientWidth: box.clientWidth,
+                overflow: getComputedStyle(box).overflowX,
+                hint: !!(hint && hint.classList.contains('pc-scroll-hint')),
+                nan: [...t.querySelectorAll('td, th')].map(c => c.innerText.trim())
+                        .filter(text => /\\bnan\\b/i.test(text))};
+    });
+}"""
+
+
+@pytest.mark.parametrize("page_path", PAGES)
+def test_tables_fit_the_column_at_desktop_width(server, browser, page_path):
+    page = _open(browser, server, page_path, width=1280)
+    _goto(page, f"{server}/{page_path}")
+    tables = page.evaluate(TABLES_JS)
+    page.close()
+    wide = [t for t in tables if t["scrollWidth"] > t["clientWidth"] + 1 or t["tableRight"] > t["columnRight"] + 1]
+    assert not wide, f"{page_path}: tables wider than the column at 1280 px: " + "; ".join(
+        f"{t['head']!r} ({t['scrollWidth']} > {t['clientWidth']} px)" for t in wide)
+    nan = [(t["head"], t["nan"]) for t in tables if t["nan"]]
+    assert not nan, f"{page_path}: 'nan' in a rendered table (say undetermined, or —): {nan}"
+
+
+@pytest.mark.parametrize("page_path", PAGES)
+def test_wide_tables_scroll_with_a_cue_on_phones(server, browser, page_path):
+    page = _open(browser, server, page_path, width=390)
+    _goto(page, f"{server}/{page_path}")
+    page.wait_for_function("() => document.readyState === 'complete'")
+    tables = page.evaluate(TABLES_JS)
+    page.close()
+    for t in tables:
+        if t["scrollWidth"] > t["clientWidth"] + 1:
+            assert t["overflow"] in ("auto", "scroll"), f"{page_path}: {t['head']!r} is clipped, not scrolled"
+            assert t["hint"], f"{page_path}: {t['head']!r} scrolls sideways with no line saying so"
+
+
 @pytest.mark.parametrize("page_path", PAGES)
 def test_phone_width_has_no_sideways_scroll(server, browser, page_path):
     page = _open(browser, server, page_path, width=390)

@@ -60,7 +60,7 @@ def test_chapter_title_is_numbered(pages, path):
 @pytest.mark.parametrize("path", CHAPTERS)
 def test_chapter_has_exercises_with_hidden_solutions(pages, path):
     data = pages[path]
-    assert len(data["exercises"]) >= 3, f"{path}: {len(data['exercises'])} exercises"
+    assert len(data["exercises"]) >= 5, f"{path}: {len(data['exercises'])} exercises"
     assert len(data["solutions"]) >= len(data["exercises"]), f"{path}: an exercise without a solution"
     assert all(s["dropdown"] for s in data["solutions"]), f"{path}: a solution is not a dropdown"
     assert data["toggles"] >= len(data["exercises"]), f"{path}: solutions without a toggle button"
@@ -87,3 +87,32 @@ def test_glossary_terms_are_each_linked_from_a_chapter(pages):
               if "glossary.html#" in href}
     unlinked = [t for t in terms if t not in linked]
     assert not unlinked, f"glossary terms no chapter links to: {unlinked}"
+
+
+# The terms the estimation and orbit chapters rest on (issue 19): each defined in the glossary.
+REQUIRED_TERMS = ["Cramér–Rao bound", "Fisher information", "maximum likelihood", "efficiency", "χ² test",
+                  "Wahba's problem", "TRIAD", "SGP4", "TLE", "TEME", "GCRS", "β angle", "nuisance parameter",
+                  "Jacobian"]
+
+
+def test_glossary_defines_the_terms_the_chapters_use(pages, browser, server):  # noqa: F811
+    page = browser.new_page()
+    page.goto(f"{server}/{GLOSSARY}", wait_until="load")
+    defined = page.eval_on_selector_all("dl.glossary dt", "els => els.map(e => e.innerText.trim())")
+    page.close()
+    missing = [t for t in REQUIRED_TERMS if t not in defined]
+    assert not missing, f"glossary lacks {missing}"
+
+
+def test_teaching_page_lays_out_a_course(server, browser):  # noqa: F811
+    page = browser.new_page()
+    page.goto(f"{server}/book/teaching.html", wait_until="load")
+    text = page.inner_text("article")
+    page.close()
+    weeks = re.findall(r"Week (\d)", text)
+    assert sorted(set(weeks)) == ["1", "2", "3", "4"], weeks
+    for part in ("Prerequisites map", "Learning outcomes", "Assessment", "Project A", "Project B", "make student"):
+        assert part in text, f"the teaching page has no {part!r}"
+    # Every chapter is taught in some week.
+    for n in range(1, 9):
+        assert re.search(rf"chapters? (\d and )?{n}\b|chapters {n} and", text), f"chapter {n} in no week"

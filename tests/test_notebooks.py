@@ -96,11 +96,15 @@ def test_chapter_opens_with_goals_and_ends_with_takeaways(path):
     assert "## Key takeaways" in markdown[-1], f"{path.name}: does not end with key takeaways"
 
 
+# An exercise's title opens with its difficulty; an open-ended one says so after it.
+DIFFICULTY = re.compile(r"^(Basic|Intermediate|Advanced)(, open-ended)? · \S")
+
+
 @pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.name)
 def test_exercises_have_solutions(path):
     text = "\n".join(_source(c) for c in _cells(path, "markdown"))
     labels = re.findall(r"```\{exercise\}[^\n]*\n:label: (\S+)", text)
-    assert len(labels) >= 3, f"{path.name}: {len(labels)} exercises"
+    assert len(labels) >= 5, f"{path.name}: {len(labels)} exercises"
     for label in labels:
         assert re.search(r"```\{solution(-start)?\} " + re.escape(label) + r"\n:class: dropdown", text), \
             f"{path.name}: exercise {label} has no dropdown solution"
@@ -132,3 +136,26 @@ def test_references_are_links(path):
     for match in re.finditer(r"\berrata\b", prose):
         window = prose[max(0, match.start() - 2):match.end() + 30]
         assert "errata.md" in window or window.startswith("[") , f"{path.name}: errata mention without a link"
+
+
+@pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.name)
+def test_exercises_are_labelled_by_difficulty_and_one_is_open_ended(path):
+    text = "\n".join(_source(c) for c in _cells(path, "markdown"))
+    titles = re.findall(r"^`{3,}\{exercise\} ?(.*)$", text, flags=re.M)
+    unlabelled = [t for t in titles if not DIFFICULTY.match(t)]
+    assert not unlabelled, f"{path.name}: exercises without a difficulty label: {unlabelled}"
+    levels = {DIFFICULTY.match(t).group(1) for t in titles}
+    assert len(levels) >= 2, f"{path.name}: every exercise at one level ({levels})"
+    assert any(DIFFICULTY.match(t).group(2) for t in titles), f"{path.name}: no open-ended exercise"
+
+
+@pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.name)
+def test_claims_about_results_are_checked_in_hidden_cells(path):
+    # A sentence about computed numbers ("beats", "most", "flat") is asserted on them in a hidden cell, so
+    # that the build fails when a change makes it false. Such a cell is removed from the page, and asserts.
+    checks = [c for c in _cells(path, "code") if _source(c).lstrip().startswith("# Claim check")]
+    assert checks, f"{path.name}: no claim check"
+    for cell in checks:
+        assert "remove-cell" in cell.get("metadata", {}).get("tags", []), f"{path.name}: a claim check is shown"
+        tree = ast.parse(_python(_source(cell)))
+        assert any(isinstance(n, ast.Assert) for n in ast.walk(tree)), f"{path.name}: {_source(cell)[:80]}"

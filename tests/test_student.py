@@ -40,7 +40,7 @@ def _solution_code(path):
         if cell["cell_type"] == "markdown":
             for fence in re.findall(r"\{(solution-start|solution-end)\}", text):
                 inside = fence == "solution-start"
-        elif inside:
+        elif inside and not text.lstrip().startswith("# Claim check"):  # claim checks leave both versions
             found.append(text)
     return found
 

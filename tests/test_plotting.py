@@ -334,6 +334,12 @@ def test_sources_on_cube():
     assert titles[3].startswith("the Earth: ") and titles[3].endswith(" faces lit")
     lit = int(titles[3].split()[2])
     assert 3 <= lit <= 6
+    # Every face a Sun panel's Sun lights is turned towards the viewer (none hidden behind the cube).
+    suns = (pc.azel_to_vector(0, 0), pc.azel_to_vector(30, 0), pc.azel_to_vector(30, 35))
+    for ax, sun in zip(fig.axes[:3], suns):
+        toward = pc.azel_to_vector(ax.azim, ax.elev)
+        lit_faces = pc.FACE_NORMALS @ sun > 1e-9
+        assert np.all(pc.FACE_NORMALS[lit_faces] @ toward > 0), ax.get_title()
 
 
 def test_tps_earth_vs_sun():
@@ -399,6 +405,7 @@ def test_rule_azimuth_error_map():
     fig = plotting.rule_azimuth_error_map(step_deg=4.0)
     ax = fig.axes[0]
     (mesh,) = [c for c in ax.collections if isinstance(c, QuadMesh)]
+    assert mesh.get_rasterized()  # as SVG vector cells the mesh drew grey seams between them
     values = np.asarray(mesh.get_array()).reshape(len(np.arange(-88.0, 89.0, 4.0)), -1)
     equator = np.flatnonzero(np.arange(-88.0, 89.0, 4.0) == 0.0)[0]
     np.testing.assert_allclose(values[equator], 0.0, atol=1e-9)  # exact at el = 0

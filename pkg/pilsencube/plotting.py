@@ -788,7 +788,9 @@ def sources_on_cube(altitude_km=600.0):
     """What a source lights (thesis fig. 5.1): the Sun on one, two and three faces; the Earth on several.
 
     Faces are shaded by the BPW current relative to the brightest face (physical model): yellow the Sun
-    (the Earth behind the cube), blue the albedo (the Sun behind the Earth's faces, noon below).
+    (the Earth behind the cube), blue the albedo (the Sun behind the Earth's faces, noon below). The
+    Sun's cubes are seen from between faces 1 and 2 (all their lit faces in view), the Earth's from
+    between faces 1 and 4 (its nadir arrow in view).
 
     Parameters
     ----------
@@ -806,7 +808,8 @@ def sources_on_cube(altitude_km=600.0):
     for i, (label, sun) in enumerate(cases.items()):
         ax = fig.add_subplot(2, 2, i + 1, projection="3d")
         r = simulate(Scene(sun=sun, nadir=-sun), model="physical")  # the Earth behind: the Sun alone
-        draw_cube(ax, face_colors(r.bpw_A / r.bpw_A.max(), 0, 0), sun=sun, title=label, view=(20, -35))
+        # Seen from between faces 1 and 2: every face these Suns light faces the viewer.
+        draw_cube(ax, face_colors(r.bpw_A / r.bpw_A.max(), 0, 0), sun=sun, title=label, view=(18, 60))
     nadir = azel_to_vector(200, -40)
     ax = fig.add_subplot(2, 2, 4, projection="3d")
     r = simulate(Scene(sun=-nadir, nadir=nadir, altitude_km=altitude_km), model="physical")
@@ -970,7 +973,9 @@ def rule_azimuth_error_map(step_deg=2.0, ax=None):
     grid_az, grid_el = np.meshgrid(np.arange(0.0, 360.0, step_deg), np.arange(-88.0, 89.0, step_deg))
     az_err = evaluate.exact_rule_azimuth_error_deg(grid_az, grid_el)
     fig, ax = _figure(ax, (BOOK_WIDTH_IN, 3.6))
-    mesh = ax.pcolormesh(grid_az, grid_el, np.abs(az_err), cmap="magma", shading="auto")
+    # Rasterised, cells without edges: as SVG vector cells the mesh showed grey seams between them.
+    mesh = ax.pcolormesh(grid_az, grid_el, np.abs(az_err), cmap="magma", shading="auto", edgecolors="none",
+                         linewidth=0, antialiased=False, rasterized=True)
     fig.colorbar(mesh, ax=ax, label="|azimuth error| (°)")
     ax.set_xticks(range(0, 361, 90))
     ax.set_yticks(range(-90, 91, 45))

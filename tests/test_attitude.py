@@ -245,8 +245,9 @@ def test_thermopiles_without_contrast_leave_the_earth_undetermined(tps, method):
     assert np.all(np.isnan(e.sun_az)) and np.all(np.isnan(e.sun_el))
 
 
-@pytest.mark.parametrize("blow_up", [lambda a: a * 1e300, lambda a: np.where(a > 0, 1.7e308, 0.0)])
+@pytest.mark.parametrize("blow_up", [lambda a: a * 100, lambda a: np.where(a > 0, 0.5, 0.0)])
 def test_least_squares_flags_readings_no_scene_explains(blow_up, rng):
+    # Beyond 1 A Readings refuses them (tests/test_bad_inputs.py); below it least squares flags them.
     scene = _random_scene(rng, 20)
     r = pc.simulate(scene)
     ok = pc.estimate(r, method="least_squares")

@@ -244,3 +244,137 @@ def test_full_attitude_and_triad_take_any_length(length, solver):
     sun_body, nadir_body = truth.inv().apply(sun_ref) * length, truth.inv().apply(nadir_ref) * min(length, 1 / length)
     found = solver(sun_body, nadir_body, sun_ref, nadir_ref)
     assert np.all(np.abs(orbit.attitude_error_deg(found, truth)) < 1e-9)
+
+
+# -------------------------------------------------------------------- 4. ML fitting a hot Earth
+def test_ml_fits_an_earth_at_the_hottest_temperature_a_scene_takes():
+    rng = np.random.default_rng(22)
+    scene = pc.Scene(sun=rng.normal(size=(12, 3)), nadir=rng.normal(size=(12, 3)),
+                     earth_temperature_K=np.linspace(1999.9, 2000.0, 12))
+    e = pc.estimate(pc.simulate(scene), method="ml", albedo=None, earth_temperature_K=None)
+    fitted = e.earth_temperature_K[np.isfinite(e.earth_temperature_K)]
+    assert fitted.size > 6 and np.all(fitted <= 2000.0) and np.median(np.abs(fitted - 2000.0)) < 1.0
+
+
+def test_ml_jacobian_steps_down_near_2000_K():
+    from pilsencube.attitude.ml import _forward_jacobian
+    from pilsencube import likelihood
+
+    scene = pc.Scene(sun=[[1.0, 0.2, 0.1]], nadir=[[-0.1, 0.3, -1.0]], earth_temperature_K=[1999.98])
+    base = likelihood.predicted_measured(scene, "physical")
+    jac = _forward_jacobian(scene, base, "physical", None, [0, 1, 2, 3, 5])
+    assert np.all(np.isfinite(jac)) and np.max(np.abs(jac[:, 12:, -1])) > 0
+
+
+# ----------------------------------------------------- 5. crlb with its default electronics
+def test_crlb_of_an_all_eclipsed_batch():
+    scene = pc.Scene(sun=[[1.0, 0, 0], [0, 1.0, 0], [0.1, 0.2, -1.0]], nadir=[[1.0, 0, 0], [0, 1.0, 0], [0, 0, -1.0]])
+    assert np.all(scene.eclipsed)
+    bound = pc.evaluate.crlb(scene)
+    assert np.all(np.isnan(bound.sun_deg)) and np.all(np.isfinite(bound.earth_deg))
+    # The dark photodiodes were sized for the Sun at normal incidence: a lit scene's bound is unchanged.
+    lit = pc.Scene(sun=[0.3, 0.9, 0.1], nadir=[0, 0, -1.0])
+    assert np.isfinite(pc.evaluate.crlb(lit).sun_deg)
+
+
+@pytest.mark.parametrize("shape", [(0,), (0, 4)])
+def test_crlb_of_an_empty_batch_is_empty(shape):
+    scene = pc.Scene(sun=np.zeros(shape + (3,)) + 1.0, nadir=np.zeros(shape + (3,)) - 1.0)
+    bound = pc.evaluate.crlb(scene)
+    assert bound.sun_deg.shape == bound.earth_deg.shape == shape
+    assert bound.covariance.shape == shape + (6, 6)
+
+
+def test_electronics_for_sizes_dark_photodiodes_for_the_sun():
+    dark = pc.Readings(epd_A=np.zeros((3, 6)), bpw_A=np.zeros((3, 6)), tps_C=np.full((3, 6), -50.0))
+    circuit = pc.electronics.electronics_for(dark)
+    sunny = pc.simulate(pc.Scene(sun=[1.0, 0, 0], nadir=[-1.0, 0, 0], albedo=0.0, earth_temperature_K=1.0))
+    np.testing.assert_allclose(circuit.epd.load_ohm, pc.electronics.electronics_for(sunny).epd.load_ohm, rtol=1e-12)
+    with pytest.raises(ValueError, match="readings is empty"):
+        pc.electronics.electronics_for(pc.Readings(np.zeros((0, 6)), np.zeros((0, 6)), np.zeros((0, 6))))
+
+
+# ------------------------------------------------------------- 12. electronics not type-checked
+@pytest.mark.parametrize("electronics", ["thesis", pc.electronics.ADC(), 1.0, {"epd": None}])
+def test_electronics_must_be_electronics(electronics):
+    scene = pc.Scene(sun=[0.3, 0.9, 0.1], nadir=[0, 0, -1.0])
+    with pytest.raises(ValueError, match="electronics must be None or a pilsencube.electronics.Electronics"):
+        pc.estimate(pc.simulate(scene), method="ml", electronics=electronics)
+    with pytest.raises(ValueError, match="electronics must be None or a pilsencube.electronics.Electronics"):
+        pc.evaluate.crlb(scene, electronics=electronics)
+
+
+# ------------------------------------------------------------------------ 14. huge currents
+@pytest.mark.parametrize("current", [1e307, 1e308, 1.5, -2.0])
+@pytest.mark.parametrize("field", ["epd_A", "bpw_A"])
+def test_impossible_currents_are_refused_by_readings(current, field):
+    values = {"epd_A": np.full(6, 1e-6), "bpw_A": np.full(6, 1e-4), "tps_C": np.full(6, -40.0)}
+    values[field] = np.full(6, current)
+    with pytest.raises(ValueError, match=f"{field} must be within"):
+        pc.Readings(**values)
+
+
+def test_six_equal_huge_currents_get_an_error_not_a_confident_sun():
+    huge = pc.Readings  # six equal currents of 1e307 A: before, least squares answered with a Sun
+    for method in ("thesis", "onboard", "vector", "least_squares", "ml"):
+        with pytest.raises(ValueError, match="epd_A must be within"):
+            pc.estimate(huge(epd_A=np.full(6, 1e307), bpw_A=np.full(6, 1e307), tps_C=np.full(6, -40.0)), method=method)
+
+
+# ------------------------------------------------------------ 15. estimator_table, empty scene
+def test_estimator_table_of_an_empty_scene_says_so():
+    empty = pc.Scene(sun=np.ones((0, 3)), nadir=-np.ones((0, 3)))
+    with pytest.raises(ValueError, match="at least one scene"):
+        pc.evaluate.estimator_table(empty, None)
+    with pytest.raises(ValueError, match="scene must be a pilsencube.Scene"):
+        pc.evaluate.estimator_table([[1.0, 0, 0]], None)
+
+
+# ------------------------------------------------------------------ 17. reproduce --json
+def test_reproduce_json_is_json_with_null_for_nan(capsys):
+    from pilsencube import cli
+
+    assert cli.main(["reproduce", "--json"]) == 0
+    text = capsys.readouterr().out
+    assert "NaN" not in text and "Infinity" not in text
+    records = json.loads(text, parse_constant=lambda name: pytest.fail(f"bare {name} in the JSON"))
+    assert len(records) > 10
+
+
+def test_json_safe_replaces_every_non_finite_float():
+    from pilsencube.cli import _json_safe
+
+    value = {"a": float("nan"), "b": [1.0, np.float64("inf"), {"c": -np.inf}], "d": "NaN", "e": np.int64(3)}
+    assert _json_safe(value) == {"a": None, "b": [1.0, None, {"c": None}], "d": "NaN", "e": 3}
+    json.dumps(_json_safe(value), allow_nan=False)
+
+
+# ------------------------------------------------------------------ weak: lax conversion
+@pytest.mark.parametrize("bad, message", [
+    (["1e-6"] * 6, "must be a real number"), (np.array(["1e-6"] * 6), "must be a real number"),
+    (np.array(["2026-01-01"] * 6, dtype="datetime64[ns]"), "must be a real number"),
+    (np.ones(6, dtype="timedelta64[s]"), "must be a real number"),
+    (np.ma.masked_array(np.ones(6) * 1e-6, mask=[1, 0, 0, 0, 0, 0]), "is a masked array with masked values"),
+    (np.array([1e-6] * 5 + ["x"], dtype=object), "must be a real number"),
+])
+def test_readings_refuse_strings_datetimes_and_masked_values(bad, message):
+    with pytest.raises(ValueError, match="epd_A " + message):
+        pc.Readings(epd_A=bad, bpw_A=np.zeros(6), tps_C=np.zeros(6))
+
+
+def test_plain_numbers_still_convert_exactly():
+    from pilsencube.geometry import as_float_array
+
+    for value in ([1, 2, 3], np.arange(3), np.float32([0.1, 0.2]), True, np.ma.masked_array([1.0, 2.0]),
+                  np.array([1, 2.5], dtype=object), 2**60):
+        np.testing.assert_array_equal(as_float_array(value, "x"), np.asarray(value, dtype=float))
+    unit = np.linspace(0, 1, 5)
+    assert as_float_array(unit, "x") is unit  # no copy of a float array
+
+
+def test_error_study_names_its_own_bad_argument():
+    scene = pc.Scene(sun=[0.3, 0.9, 0.1], nadir=[0, 0, -1.0])
+    with pytest.raises(ValueError, match="error_study: fit takes 'albedo' and 'earth_temperature_K', got 'albedoo'"):
+        pc.evaluate.error_study(scene, method="ml", fit=("albedoo",))
+    with pytest.raises(ValueError, match="error_study: fit is for method='ml'"):
+        pc.evaluate.error_study(scene, method="vector", fit=("albedo",))

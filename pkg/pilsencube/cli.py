@@ -36,6 +36,19 @@ def _parse_vector(text):
     return value, codes
 
 
+def _json_safe(value):
+    """``value`` with every NaN or infinite float as None (JSON's null; bare NaN is not JSON), recursively."""
+    if isinstance(value, dict):
+        return {key: _json_safe(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_safe(item) for item in value]
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not np.isfinite(value):
+        return None
+    return value
+
+
 def _decode(vectors, as_json, rule):
     parsed = [_parse_vector(v) for v in vectors]
     az, el = lookup_cdeg(np.array([p[0] for p in parsed], dtype=np.int64), rule)
@@ -93,7 +106,7 @@ def _run(argv):
         if args.command == "reproduce":
             records = reproduce()
             if args.json:
-                json.dump([r.as_dict() for r in records], sys.stdout, indent=1, allow_nan=True)
+                json.dump(_json_safe([r.as_dict() for r in records]), sys.stdout, indent=1, allow_nan=False)
                 sys.stdout.write("\n")
             else:
                 print(format_table(records))

@@ -513,12 +513,35 @@ def electronics_for(readings, bandwidth_hz=1e3, margin=0.05, adc=ADC()):
     """:func:`proposed_electronics` sized for a batch of ideal readings (the brightest and the darkest).
 
     The photodiode stages take the largest current of the batch plus ``margin``; the thermopile stage
-    the range of its outputs, widened by ``margin`` of that range at both ends.
+    the range of its outputs, widened by ``margin`` of that range at both ends. A photodiode the batch
+    leaves dark (every current 0: all in eclipse) is sized for the Sun at normal incidence, as a flown
+    circuit must be; a thermopile range of one value is widened by ``margin`` of that value (at least
+    1 uV) at both ends.
+
+    Raises
+    ------
+    ValueError
+        For ``readings`` that are not Readings or an empty batch (nothing to size for).
     """
+    if not isinstance(readings, Readings):
+        raise ValueError(f"readings must be a pilsencube.Readings, got {type(readings).__name__}")
+    if readings.epd_A.size == 0:
+        raise ValueError("electronics_for needs at least one reading to size the circuit: readings is empty")
     tps = det.tps_output_for_temperature_V(readings.tps_C)
     low, high = float(tps.min()), float(tps.max())
-    pad = margin * (high - low)
-    return proposed_electronics(
-        {"epd": (1 + margin) * float(readings.epd_A.max()), "bpw": (1 + margin) * float(readings.bpw_A.max())},
-        (low - pad, high + pad), bandwidth_hz=bandwidth_hz, adc=adc,
-    )
+    pad = margin * (high - low) if high > low else max(margin * abs(high), 1e-6)
+    brightest = {"epd": float(readings.epd_A.max()), "bpw": float(readings.bpw_A.max())}
+    if not min(brightest.values()) > 0:
+        sun = _normal_incidence_sun_A()
+        brightest = {key: value if value > 0 else sun[key] for key, value in brightest.items()}
+    return proposed_electronics({key: (1 + margin) * value for key, value in brightest.items()},
+                                (low - pad, high + pad), bandwidth_hz=bandwidth_hz, adc=adc)
+
+
+@lru_cache(maxsize=1)
+def _normal_incidence_sun_A():
+    """The EPD's and the BPW's current with the Sun at normal incidence and no Earth in view, A."""
+    from .scene import Scene, simulate  # noqa: PLC0415 (scene imports electronics' Readings users)
+
+    face_on = simulate(Scene(sun=[1.0, 0.0, 0.0], nadir=[-1.0, 0.0, 0.0], albedo=0.0, earth_temperature_K=1.0))
+    return {"epd": float(face_on.epd_A[0]), "bpw": float(face_on.bpw_A[0])}

@@ -8,7 +8,7 @@ from . import likelihood, orbit
 from .attitude import estimate
 from .attitude.thesis import apply_rules
 from .geometry import FACE_NORMALS, angle_between_deg, as_unit_vectors, azel_to_vector, vector_to_azel
-from .electronics import electronics_for
+from .electronics import Electronics, electronics_for
 from .scene import Readings, Scene, simulate
 
 #: Angle between estimated and true directions, deg (NaN where the estimate is undetermined).
@@ -69,10 +69,17 @@ def error_study(scene, model="physical", method="vector", *, tables=None, electr
     Raises
     ------
     ValueError
-        With ``electronics`` but no ``rng``.
+        With ``electronics`` but no ``rng``; ``fit`` naming something other than "albedo" and
+        "earth_temperature_K", or given with a method other than "ml".
     """
     if electronics is not None and rng is None:
         raise ValueError("error_study with electronics needs rng (a numpy.random.Generator) for the noise draws")
+    fit = (fit,) if isinstance(fit, str) else tuple(fit)
+    unknown = [name for name in fit if name not in ("albedo", "earth_temperature_K")]
+    if unknown:
+        raise ValueError(f"error_study: fit takes 'albedo' and 'earth_temperature_K', got {unknown[0]!r}")
+    if fit and method != "ml":
+        raise ValueError(f"error_study: fit is for method='ml' (it fits what it is not told), got method={method!r}")
     readings = simulate(scene, model=model, noise=electronics, rng=rng)
     told = {name: getattr(scene, name) if value is None else value
             for name, value in (("altitude_km", altitude_km), ("albedo", albedo),
@@ -202,7 +209,8 @@ def crlb(scene, model="physical", electronics=None, albedo=None, earth_temperatu
     model : {"physical", "thesis"}
     electronics : Electronics, optional
         The circuit behind the detectors; default the proposed one sized for these scenes
-        (:func:`pilsencube.electronics.electronics_for` their ideal readings).
+        (:func:`pilsencube.electronics.electronics_for` their ideal readings; photodiodes that no scene
+        lights, as in an all-eclipsed batch, sized for the Sun at normal incidence).
     albedo, earth_temperature_K : float, optional
         ``None`` (default): unknown to the estimator, a nuisance parameter estimated with the directions
         (the bound widens accordingly). A value: known to the estimator and true for every scene (it
@@ -211,16 +219,28 @@ def crlb(scene, model="physical", electronics=None, albedo=None, earth_temperatu
     Returns
     -------
     Bound
+        Empty arrays for an empty batch.
+
+    Raises
+    ------
+    ValueError
+        If ``scene`` is not a Scene, ``electronics`` not an Electronics, or a known value out of range.
     """
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a pilsencube.Scene, got {type(scene).__name__}")
+    if electronics is not None and not isinstance(electronics, Electronics):
+        raise ValueError(f"electronics must be None or a pilsencube.electronics.Electronics, got {type(electronics).__name__}")
     known = {"albedo": albedo, "earth_temperature_K": earth_temperature_K}
     scene = Scene(sun=scene.sun, nadir=scene.nadir, altitude_km=scene.altitude_km,
                   **{name: getattr(scene, name) if value is None else value for name, value in known.items()})
+    free = [0, 1, 2, 3] + [4 + k for k, value in enumerate(known.values()) if value is None]
+    if scene.altitude_km.size == 0:
+        return Bound(sun_deg=np.zeros(scene.shape), earth_deg=np.zeros(scene.shape),
+                     covariance=np.zeros(scene.shape + (len(free), len(free))),
+                     parameters=tuple(likelihood.PARAMETERS[k] for k in free))
     ideal = simulate(scene, model=model)
     if electronics is None:
         electronics = electronics_for(ideal)
-    free = [0, 1, 2, 3] + [4 + k for k, value in enumerate(known.values()) if value is None]
     jac = likelihood.jacobian(scene, model, electronics, free)
     sigma = likelihood.stacked(electronics.reading_sigma(ideal))
     cov = likelihood.fisher_covariance(jac, sigma)
@@ -278,10 +298,21 @@ def estimator_table(scene, electronics, methods=("thesis", "onboard", "vector", 
         ``sun_efficiency`` / ``earth_efficiency`` (median error / median bound), ``seconds_per_scene``
         and ``cost_x_forward`` (per-scene time over the forward model's, both batched, same run); then a
         row ``method="bound"`` with the bound's medians. Timings exclude building cached tables.
+
+    Raises
+    ------
+    ValueError
+        For an empty batch of scenes (no medians, no cost per scene), or ``electronics`` without ``rng``.
     """
     if electronics is not None and rng is None:
         raise ValueError("estimator_table with electronics needs rng (a numpy.random.Generator)")
+    if not isinstance(scene, Scene):
+        raise ValueError(f"scene must be a pilsencube.Scene, got {type(scene).__name__}")
+    if electronics is not None and not isinstance(electronics, Electronics):
+        raise ValueError(f"electronics must be None or a pilsencube.electronics.Electronics, got {type(electronics).__name__}")
     n = int(np.prod(scene.shape))
+    if n == 0:
+        raise ValueError("estimator_table needs at least one scene: scene is an empty batch")
     simulate(Scene(sun=scene.sun.reshape(-1, 3)[:4], nadir=scene.nadir.reshape(-1, 3)[:4]), model=model)
     ideal, forward = _fastest(lambda: simulate(scene, model=model), max(3, repeats))
     forward /= n

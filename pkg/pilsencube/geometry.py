@@ -21,11 +21,24 @@ def as_float_array(value, name):
     """``value`` as a float ndarray, or a ValueError that names the argument.
 
     Rejects what numpy would silently bend or report without the name: complex numbers (numpy drops
-    the imaginary part with a warning), strings, ragged nested lists, objects that are not numbers.
+    the imaginary part with a warning), strings (numpy parses "1.5" as a number), datetimes and
+    timedeltas (numpy reads them as their integer counts), masked arrays with masked values (numpy
+    drops the mask), ragged nested lists, objects that are not numbers.
     """
     try:
-        if np.iscomplexobj(value):
+        if np.ma.isMaskedArray(value) and np.ma.is_masked(value):
+            raise ValueError(f"{name} is a masked array with masked values: fill them (numpy.ma.filled) or "
+                             "pass a plain array")
+        if isinstance(value, (str, bytes)):
+            raise TypeError
+        raw = np.asarray(value)
+        kind = raw.dtype.kind
+        if kind == "c":
             raise ValueError(f"{name} must be real, got complex values")
+        if kind in "USMmV" or (kind == "O" and any(isinstance(x, (str, bytes, complex)) for x in raw.flat)):
+            raise TypeError
+        if kind in "biuf":
+            return raw.astype(float, copy=False)
         return np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
         if str(exc).startswith(name):

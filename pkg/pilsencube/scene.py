@@ -109,6 +109,10 @@ class Scene:
                         for f in fields(self)})
 
 
+#: The largest photocurrent a Readings takes, A: the BPW 21 makes ~1.2 mA in full sunlight, the EPD-365 ~6 uA.
+MAX_READING_A = 1.0
+
+
 @dataclass(frozen=True)
 class Readings:
     """The 18 readings of a batch of scenes (telemetry, a table or :func:`simulate`).
@@ -119,6 +123,14 @@ class Readings:
         EPD-365 and BPW 21 photocurrents of faces 1..6, A.
     tps_C : array_like, shape (..., 6)
         TPS 230 apparent temperature of faces 1..6, deg C (>= -273.15).
+
+    Raises
+    ------
+    ValueError
+        Naming the field: not real numbers (strings, datetimes and masked values are refused), not
+        finite, shapes that differ or do not end in 6, currents beyond :data:`MAX_READING_A` (no
+        photodiode of the cube makes them: a wrong unit, or telemetry gone bad), temperatures below
+        absolute zero.
     model : {"physical", "thesis"} or None
         The forward model that made the readings (set by :func:`simulate`; ``None`` for readings from
         elsewhere). :func:`pilsencube.estimate` uses the same model unless told otherwise.
@@ -145,6 +157,11 @@ class Readings:
             object.__setattr__(self, f.name, value)
         if np.any(self.tps_C < -ZERO_CELSIUS_K):
             raise ValueError(f"tps_C must be at or above absolute zero (-273.15 deg C), got {self.tps_C.min():g}")
+        for name in ("epd_A", "bpw_A"):
+            value = getattr(self, name)
+            if value.size and np.max(np.abs(value)) > MAX_READING_A:
+                raise ValueError(f"{name} must be within +-{MAX_READING_A:g} A (a photodiode in full sunlight "
+                                 f"makes about 1 mA at most), got {value.flat[np.argmax(np.abs(value))]:g}")
 
     @property
     def shape(self):

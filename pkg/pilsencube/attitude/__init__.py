@@ -8,6 +8,7 @@ import dataclasses
 import numpy as np
 
 from ..constants import DEFAULT_ALTITUDE_KM, EARTH_ALBEDO, EARTH_TEMPERATURE_K
+from ..electronics import Electronics
 from ..scene import MODELS, READING_FIELDS, Readings, Scene
 from .common import Estimate
 from .least_squares import least_squares_estimate
@@ -69,6 +70,12 @@ def estimate(readings, method="thesis", model=None, altitude_km=DEFAULT_ALTITUDE
     Returns
     -------
     Estimate
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: an unknown method or model, readings that are not Readings, assumed values
+        out of range, ``electronics`` that is not an Electronics (or given to a method other than "ml").
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
@@ -81,6 +88,9 @@ def estimate(readings, method="thesis", model=None, altitude_km=DEFAULT_ALTITUDE
     tables = model if method in ("thesis", "onboard") or model != "published" else "thesis"
     if method != "ml" and (albedo is None or earth_temperature_K is None or electronics is not None):
         raise ValueError("albedo=None, earth_temperature_K=None (fit them) and electronics are for method='ml'")
+    if electronics is not None and not isinstance(electronics, Electronics):
+        raise ValueError(f"electronics must be None or a pilsencube.electronics.Electronics, got "
+                         f"{type(electronics).__name__} (an ADC goes inside one: electronics_for(readings, adc=...))")
     unknown = {"albedo": albedo is None, "earth_temperature_K": earth_temperature_K is None}
     assumed = _assumptions(readings.shape, altitude_km, EARTH_ALBEDO if unknown["albedo"] else albedo,
                            EARTH_TEMPERATURE_K if unknown["earth_temperature_K"] else earth_temperature_K)

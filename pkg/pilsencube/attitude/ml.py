@@ -65,12 +65,15 @@ def _forward_jacobian(scene, base, model, electronics, free):
     """d readings / d unknowns by forward differences from ``base`` (the scenes' own readings), (n, 18, k).
 
     The displaced directions share one batched call; the albedo and temperature steps another, on the
-    same geometry (one cap quadrature for both). An albedo near 1 steps down, staying inside [0, 1].
+    same geometry (one cap quadrature for both). An albedo near 1 steps down, staying inside [0, 1], and a
+    temperature near 2000 K (the hottest Earth a Scene takes) steps down too.
     """
     steps = likelihood.STEPS[free]
     signed = np.broadcast_to(steps, scene.shape + (len(free),)).copy()
     if 4 in free:
         signed[:, free.index(4)] *= np.where(scene.albedo + steps[free.index(4)] > 1.0, -1.0, 1.0)
+    if 5 in free:
+        signed[:, free.index(5)] *= np.where(scene.earth_temperature_K + steps[free.index(5)] > 2000.0, -1.0, 1.0)
     angles = [i for i, p in enumerate(free) if p < 4]
     earths = [i for i, p in enumerate(free) if p >= 4]
     columns = [None] * len(free)

@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: book test chromium mathjax lab student clean
+.PHONY: book test chromium mathjax lint dist lab student clean
 
 # MathJax, served by the book itself (book/_ext/offline.py copies it into the build): from the npm
 # registry into a git-ignored folder, never committed. Needs npm (Node.js).
@@ -17,10 +17,27 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install -q -e ".[test,book]"
 	touch $@
 
-# Every notebook executed (see _config.yml); a cell error or any Sphinx warning fails the build.
-book: $(STAMP) $(MATHJAX)
+# Every notebook executed (see _config.yml); a cell error or any Sphinx warning fails the build. The stamp is
+# written only after a build that passed, and is older than any source of the book (a notebook, a page, the
+# package, the configuration): `make test` right after `make book` does not execute the notebooks again.
+BOOK_STAMP   := _build/html/.built
+BOOK_SOURCES := $(shell find notebooks book pkg -type f -not -path '*/__pycache__/*' -not -path '*.egg-info/*' \
+                  -not -path '*/.ipynb_checkpoints/*') _config.yml _toc.yml
+book: $(BOOK_STAMP)
+$(BOOK_STAMP): $(STAMP) $(MATHJAX) $(BOOK_SOURCES)
 	rm -rf _build/html _build/.doctrees
 	$(VENV)/bin/jupyter-book build . --warningiserror --nitpick --keep-going
+	touch $@
+
+# The linter (its settings are pyproject.toml's [tool.ruff]).
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
+
+# The wheel and the sdist, built as a user's pip would (an isolated environment) and checked by twine.
+dist: $(STAMP)
+	rm -rf _build/dist
+	mkdir -p _build && $(PY) -m build --outdir _build/dist . > _build/dist.log 2>&1 || { cat _build/dist.log; exit 1; }
+	$(VENV)/bin/twine check --strict _build/dist/*
 
 mathjax: $(MATHJAX)
 $(MATHJAX): Makefile
@@ -33,8 +50,9 @@ $(MATHJAX): Makefile
 chromium: $(STAMP)
 	$(PY) tools/chromium.py > $(VENV)/chromium
 
-# All tests, including the book build (above) and the headless-Chromium check of its pages.
-test: chromium book
+# All tests, including the book build (above) and the headless-Chromium check of its pages, the linter and
+# the package's distributions.
+test: chromium lint dist book
 	CHROMIUM="$$(cat $(VENV)/chromium)" $(PY) -m pytest -q
 
 # The chapters as plain Jupyter notebooks (no MyST left as raw text) for a course: student/ without the

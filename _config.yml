@@ -33,6 +33,10 @@ html:
   use_repository_button: false
   use_issues_button: false
   home_page_in_navbar: true
+  # On every page: the licences (tests/test_publish.py checks them against pyproject.toml).
+  extra_footer: |
+    <p>Text and figures: <a href="https://creativecommons.org/licenses/by/4.0/">CC BY 4.0</a>.
+    Code: BSD 3-Clause. Cite with the repository's CITATION.cff.</p>
 
 sphinx:
   extra_extensions: [sphinx_exercise, sphinx_togglebutton]

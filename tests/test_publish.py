@@ -87,3 +87,57 @@ def test_notebooks_and_pages_name_the_repository_of_config(config):
               for m in re.finditer(r"git\+(https://github\.com/[\w.-]+/[\w-]+(?:\.[\w-]+)*)", path.read_text())
               if m.group(1).removesuffix(".git") != url}  # links to other projects' repositories are fine
     assert not others, f"installs from a repository other than _config.yml's {url}: {sorted(others)}"
+
+
+def _pyproject():
+    import tomllib
+
+    return tomllib.loads((ROOT / "pyproject.toml").read_text())
+
+
+def test_licences_are_named_and_shipped():
+    project = _pyproject()["project"]
+    assert project["license"] == "BSD-3-Clause AND CC-BY-4.0"
+    for name in project["license-files"]:
+        assert (ROOT / name).is_file(), name
+    assert "Redistribution and use in source and binary forms" in (ROOT / "LICENSE").read_text()
+    assert "Attribution 4.0 International" in (ROOT / "LICENSE-CONTENT").read_text()
+    footer = re.search(r"extra_footer: \|\n((?:    .*\n)+)", (ROOT / "_config.yml").read_text()).group(1)
+    assert "CC BY 4.0" in footer and "BSD 3-Clause" in footer
+
+
+def test_the_version_is_set_once_and_followed():
+    from importlib import metadata
+
+    import pilsencube
+
+    version = _pyproject()["project"]["version"]
+    assert pilsencube.__version__ == metadata.version("pilsencube") == version
+    assert not re.search(r'__version__ = "\d+\.\d+', (ROOT / "pkg" / "pilsencube" / "__init__.py").read_text())
+    citation = yaml.safe_load((ROOT / "CITATION.cff").read_text())
+    assert citation["version"] == version and citation["cff-version"] == "1.2.0"
+    assert citation["repository-code"] == yaml.safe_load((ROOT / "_config.yml").read_text())["repository"]["url"]
+    assert any(r["type"] == "thesis" and r["year"] == 2013 for r in citation["references"])
+    assert re.search(rf"^## {re.escape(version)}\b", (ROOT / "CHANGELOG.md").read_text(), flags=re.M)
+    for page in ("README.md", "book/intro.md"):
+        text = (ROOT / page).read_text()
+        assert "CITATION.cff" in text and "CC BY 4.0" in text, page
+
+
+def _make(*args):
+    import subprocess
+
+    return subprocess.run(["make", "-n", *args], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+
+
+def test_make_test_lints_and_checks_the_distributions():
+    plan = _make("-W", "pyproject.toml", "test")  # as if the project changed: every step of make test
+    assert "ruff check" in plan and "-m build" in plan and "twine check --strict" in plan
+
+
+def test_the_book_is_built_again_only_when_a_source_changed():
+    # make test runs right after a build of the book (its own, or make book's): nothing changed since.
+    assert (ROOT / "_build" / "html" / ".built").is_file(), "no passing build: run make book"
+    assert "jupyter-book build" not in _make("book"), "make book would execute the notebooks again"
+    for source in ("notebooks/01_sources.ipynb", "book/intro.md", "pkg/pilsencube/scene.py", "_config.yml"):
+        assert "jupyter-book build" in _make("-W", source, "book"), f"a change to {source} would not rebuild"

@@ -4,6 +4,8 @@ Re-derives J. Karel's 2013 master thesis (University of West Bohemia) in Python:
 sources, detector models, the forward model ``simulate``, and the thesis's numbers in
 ``reproduce``.
 """
+from importlib import metadata as _metadata
+
 from .geometry import FACE_NORMALS, azel_to_vector, incidence_angles_deg, vector_to_azel
 from .scene import Readings, Scene, simulate
 from .reproduce import reproduce
@@ -21,4 +23,7 @@ __all__ = [
     "estimate",
     "Estimate",
 ]
-__version__ = "0.1.0"
+try:  # the version is pyproject.toml's, read from the installed package's metadata
+    __version__ = _metadata.version("pilsencube")
+except _metadata.PackageNotFoundError:  # a source tree put on sys.path without installing it
+    __version__ = "0+unknown"

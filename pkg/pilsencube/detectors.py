@@ -153,7 +153,7 @@ TPS230 = Detector(
                "table_object_C": td.TPS230_TABLE_OBJECT_C, "table_output_V": td.TPS230_TABLE_OUTPUT_V},
 )
 """TPS 230 (PerkinElmer thermopile, 5.5 um long-pass). Spectral response: the filter transmittance
-of :func:`_tps_filter` (the absorber is taken as black). Angular response: the thesis's pchip curve
+of ``_tps_filter`` (the absorber is taken as black). Angular response: the thesis's pchip curve
 (scripts D.2-D.4), 0.5 at 40 deg, consistent with the datasheet's 82 deg FOV at 50 %."""
 
 DETECTORS = {"epd": EPD365, "bpw": BPW21, "tps": TPS230}

@@ -201,7 +201,7 @@ def noise_budget_bars(budgets, ax=None, terms=None, title=""):
     budgets : dict
         Label -> a :func:`pilsencube.noise.noise_budget` result (term -> rms V).
     terms : sequence of str, optional
-        The terms to stack (default :data:`pilsencube.noise.TERMS`).
+        The terms to stack (default ``pilsencube.noise.TERMS``).
     """
     terms = TERMS if terms is None else terms
     if ax is None:
@@ -902,7 +902,7 @@ def thesis_flowcharts(charts=None):
     Parameters
     ----------
     charts : sequence of str, optional
-        Titles of :data:`THESIS_FLOWCHARTS` to draw, or their prefixes ("E.1"); default all three.
+        Titles of ``THESIS_FLOWCHARTS`` to draw, or their prefixes ("E.1"); default all three.
 
     Returns
     -------

@@ -53,7 +53,7 @@ class Quantizer:
     def code(self, reading):
         """Code 0...19 of each reading (D.6): the number of thresholds at or above it.
 
-        A NaN reading (no measurement) gives :data:`CODE_UNUSED` (31): the face is not used, never the
+        A NaN reading (no measurement) gives ``CODE_UNUSED`` (31): the face is not used, never the
         brightest bin a comparison with NaN would otherwise produce.
         """
         x = as_float_array(reading, "reading")[..., None]

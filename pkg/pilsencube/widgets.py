@@ -211,7 +211,7 @@ def explorer_experiment(explorer, **values):
     ----------
     explorer : CubeExplorer
     **values
-        Control name -> value (see :attr:`CubeExplorer.controls`).
+        Control name -> value (see ``CubeExplorer.controls``).
 
     Returns
     -------

@@ -37,7 +37,7 @@ def _predict(params, model, assumed):
 
 
 def _residuals(r, observed, scales):
-    """Differences in units of each reading's tolerance (see :func:`_tolerances`)."""
+    """Differences in units of each reading's tolerance (see ``_tolerances``)."""
     return np.concatenate([(r.epd_A - observed.epd_A) / scales[0], (r.bpw_A - observed.bpw_A) / scales[1],
                            (r.tps_C - observed.tps_C) / scales[2]], axis=-1)
 
@@ -94,7 +94,7 @@ def least_squares_estimate(readings, model="physical", altitude_km=DEFAULT_ALTIT
 
     Several starts (the vector estimate's Sun and the cube's eight corners, each with the vector
     estimate's Earth) are fitted at once, each reading scaled by its detector's brightest value; the best
-    is refined with relative tolerances (see :func:`_tolerances`).
+    is refined with relative tolerances (see ``_tolerances``).
     """
     assumed = {"altitude_km": altitude_km, "albedo": albedo, "earth_temperature_K": earth_temperature_K}
     curves = model_curves(model, **assumed)

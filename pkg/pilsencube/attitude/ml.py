@@ -279,7 +279,7 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
 
     Scenes whose photodiodes show no Sun (the vector estimate finds none) are fitted for nadir and the
     Earth's temperature, the Sun held behind the Earth where it best explains the readings
-    (:func:`_dusk_start`) and the albedo left as assumed (reported NaN when unknown): no reading sees it
+    (``_dusk_start``) and the albedo left as assumed (reported NaN when unknown): no reading sees it
     then. A Sun free in the shadow only slows the fit (its steps cross the limb); its unknown position
     enters their uncertainty instead. Those the fit cannot explain so are fitted again with every unknown
     free, like the others.

@@ -14,7 +14,7 @@ look-ups, and holds no second implementation of a model.
   :func:`pilsencube.earth.cap_integrals` tabulated over the geometry they depend on (:data:`KERNEL_GRID`).
 * The curves of :func:`pilsencube.quantize.model_curves` (the thresholds are their 0, 5, ..., 90 deg
   samples, made non-increasing, as :func:`pilsencube.quantize.quantizers_for` does; the vector estimator
-  inverts them); the physical ones every :data:`CURVE_ALTITUDE_STEP_KM` km, linear in between.
+  inverts them); the physical ones every ``CURVE_ALTITUDE_STEP_KM`` km, linear in between.
 * The on-board look-up tables of :mod:`pilsencube.lut`.
 """
 import base64

@@ -1,4 +1,5 @@
-"""pilsencube.orbit_plots: every figure drawn on Agg from a short orbit, returned, labelled with units."""
+"""pilsencube.orbit_plots: every figure drawn on Agg from a short orbit, returned, labelled with units, its
+text at least the book's 9 pt."""
 import matplotlib
 
 matplotlib.use("Agg")
@@ -6,6 +7,7 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.text import Text  # noqa: E402
 
 import pilsencube as pc  # noqa: E402
 from conftest import public_functions  # noqa: E402
@@ -31,7 +33,11 @@ def run():
 
 def labelled(fig):
     assert isinstance(fig, Figure)
-    assert fig.get_figwidth() == pytest.approx(7.0)  # the 688-px column
+    assert fig.get_figwidth() == pytest.approx(6.9)  # the 688-px column
+    fig.canvas.draw()
+    small = [(t.get_text(), t.get_fontsize()) for t in fig.findobj(Text)
+             if t.get_text().strip() and t.get_visible() and t.get_fontsize() < orbit_plots.FONT_PT]
+    assert not small, f"text under {orbit_plots.FONT_PT} pt: {small[:5]}"
     for ax in fig.axes:
         for label in (ax.get_xlabel(), ax.get_ylabel()):
             if label:
@@ -67,6 +73,9 @@ def test_readings_over_time(run):
     fig = orbit_plots.readings_over_time(run["t"], run["readings"], eclipsed=run["scenes"].eclipsed)
     labelled(fig)
     assert len(fig.axes[0].lines) == 6
+    colors = [matplotlib.colors.to_hex(line.get_color()) for line in fig.axes[0].lines]
+    assert len(set(colors)) == 6, colors  # one colour per face
+    assert all(line.get_rasterized() for line in fig.axes[0].lines)  # a small SVG
 
 
 def test_directions_over_time(run):
@@ -83,4 +92,13 @@ def test_eclipse_fraction_curves():
     analytic = {s: orbit.eclipse_fraction(h[:, None], beta, s) for s in orbit.SHADOWS}
     sampled = {s: orbit.eclipse_fraction(h[:, None], beta[::2], s, method="sampled", samples=500)
                for s in orbit.SHADOWS}
-    labelled(orbit_plots.eclipse_fraction_curves(h, beta, analytic, sampled))
+    fig = orbit_plots.eclipse_fraction_curves(h, beta, analytic, sampled)
+    labelled(fig)
+    # The markers sit at the betas they were sampled at (beta[::2]), given or not.
+    markers = [line for line in fig.axes[0].lines if line.get_marker() in ("o", "x") and len(line.get_xdata())]
+    assert markers and all(np.array_equal(line.get_xdata(), beta[::2]) for line in markers)
+    given = orbit_plots.eclipse_fraction_curves(h, beta, analytic, sampled, sampled_beta_deg=beta[::2])
+    assert all(np.array_equal(line.get_xdata(), beta[::2]) for line in given.axes[0].lines
+               if line.get_marker() in ("o", "x") and len(line.get_xdata()))
+    with pytest.raises(ValueError, match="sampled_beta_deg"):
+        orbit_plots.eclipse_fraction_curves(h, beta, analytic, sampled, sampled_beta_deg=beta[::3])

@@ -2,7 +2,10 @@
 
 Every function takes arrays the :mod:`pilsencube.orbit` functions return and returns the
 :class:`matplotlib.figure.Figure`; every axis label carries its unit. Times on the axes are minutes or
-hours from the first sample. A view on top of the package: nothing imports it.
+hours from the first sample. No text under 9 pt (the book's smallest, readable at the column's width
+when the figure is shown as SVG); the thousands of points of a day or an orbit are rasterized inside
+the SVG (at ``RASTER_DPI``) so that the file stays small. A view on top of the package: nothing
+imports it.
 """
 import matplotlib.pyplot as plt
 import numpy as np
@@ -10,9 +13,15 @@ import numpy as np
 from .geometry import angle_between_deg
 from .orbit import seconds_since
 
-WIDTH_IN = 7.0  # 688 px at the book's 98 dpi
-FACE_COLORS = plt.get_cmap("tab10").colors[:6]
+WIDTH_IN = 6.9  # the book's column (plotting.BOOK_WIDTH_IN)
+FONT_PT = 9.0  # the smallest text (plotting.BOOK_MIN_FONT_PT)
+RASTER_DPI = 110  # the rasterized points: 1.6 pixels per point of the column on a phone
+#: Faces 1-6: six hues that stay apart for colour-blind readers too (Okabe & Ito), face 6 (nadir) black.
+FACE_COLORS = ("#0072B2", "#E69F00", "#009E73", "#D55E00", "#CC79A7", "#000000")
+SUN_COLOR, NADIR_COLOR = "#E69F00", "#0072B2"
 SHADE = {"color": "0.85", "lw": 0}
+AXIS_COLORS = ("#0072B2", "#E69F00", "#009E73")  # rotations about body X, Y, Z
+METHOD_STYLES = ({"color": "#0072B2"}, {"color": "#D55E00", "ls": "--"}, {"color": "#009E73", "ls": ":"})
 
 
 def _minutes(t):
@@ -38,12 +47,12 @@ def ground_track(lat_deg, lon_deg, sunlit, title=""):
     sunlit : array_like
         Fraction of the Sun's light reaching the cube, 0...1 (:func:`pilsencube.orbit.sunlit_fraction`).
     """
-    fig, ax = plt.subplots(figsize=(WIDTH_IN, 3.6))
+    fig, ax = plt.subplots(figsize=(WIDTH_IN, 3.8), dpi=RASTER_DPI)
     lon = np.asarray(lon_deg, dtype=float)
     lat = np.asarray(lat_deg, dtype=float)
     dark = np.asarray(sunlit) < 0.5
-    ax.scatter(lon[~dark], lat[~dark], s=1.5, color="tab:orange", label="sunlit")
-    ax.scatter(lon[dark], lat[dark], s=1.5, color="tab:blue", label="in the Earth's shadow")
+    ax.scatter(lon[~dark], lat[~dark], s=1.5, color=SUN_COLOR, label="sunlit", rasterized=True)
+    ax.scatter(lon[dark], lat[dark], s=1.5, color="#1f2a60", label="in the Earth's shadow", rasterized=True)
     ax.set_xlim(-180, 180)
     ax.set_ylim(-90, 90)
     ax.set_xticks(np.arange(-180, 181, 60))
@@ -52,8 +61,8 @@ def ground_track(lat_deg, lon_deg, sunlit, title=""):
     ax.set_ylabel("latitude (°)")
     ax.set_aspect("equal")
     ax.grid(alpha=0.3)
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, fontsize="small", markerscale=6)
-    ax.set_title(title, fontsize="medium")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, fontsize=FONT_PT, markerscale=6)
+    ax.set_title(title, fontsize=10)
     fig.tight_layout()
     return fig
 
@@ -71,17 +80,17 @@ def beta_and_eclipse_over_time(days, beta_deg, eclipse_fraction, title=""):
         Fractions of the orbit in shadow (0...1) to draw, by label.
     """
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(WIDTH_IN, 4.8), sharex=True)
-    top.plot(days, beta_deg, color="tab:red")
+    top.plot(days, beta_deg, color="#D55E00")
     top.axhline(0, color="k", lw=0.5)
     top.set_ylabel("β angle (°)")
     top.grid(alpha=0.3)
-    for label, fraction in eclipse_fraction.items():
-        bottom.plot(days, 100 * np.asarray(fraction), label=label)
+    for k, (label, fraction) in enumerate(eclipse_fraction.items()):
+        bottom.plot(days, 100 * np.asarray(fraction), label=label, **METHOD_STYLES[k % len(METHOD_STYLES)])
     bottom.set_xlabel("time (days)")
     bottom.set_ylabel("orbit in shadow (%)")
     bottom.grid(alpha=0.3)
-    bottom.legend(fontsize="small")
-    top.set_title(title, fontsize="medium")
+    bottom.legend(fontsize=FONT_PT)
+    top.set_title(title, fontsize=10)
     fig.tight_layout()
     return fig
 
@@ -99,7 +108,7 @@ def eclipse_timeline(t, sunlit, zoom=None, title=""):
         from the window's start; default: the same samples around the first entry.
     """
     x = _minutes(t)
-    fig, (whole, right) = plt.subplots(1, 2, figsize=(WIDTH_IN, 2.9), gridspec_kw={"width_ratios": [2.2, 1]})
+    fig, (whole, right) = plt.subplots(1, 2, figsize=(WIDTH_IN, 3.0), gridspec_kw={"width_ratios": [2.2, 1]})
     for label, fraction in sunlit.items():
         whole.plot(x / 60, fraction, label=label, lw=1)
     if zoom is None:
@@ -113,13 +122,13 @@ def eclipse_timeline(t, sunlit, zoom=None, title=""):
         right.plot(zoom_x, fraction, ".-", ms=3, label=label, lw=1)
     whole.set_xlabel("time (h)")
     right.set_xlabel("time in the window (s)")
-    whole.set_ylabel("sunlight reaching the cube (fraction)")
-    right.set_title("one entry into the shadow", fontsize="small")
+    whole.set_ylabel("sunlight on the cube (fraction)")
+    right.set_title("one entry into the shadow", fontsize=FONT_PT)
     for ax in (whole, right):
         ax.set_ylim(-0.05, 1.05)
         ax.grid(alpha=0.3)
-    right.legend(fontsize="x-small", loc="lower left")
-    whole.set_title(title, fontsize="medium")
+    right.legend(fontsize=FONT_PT, loc="lower left")
+    whole.set_title(title, fontsize=10)
     fig.tight_layout()
     return fig
 
@@ -136,21 +145,25 @@ def readings_over_time(t, readings, eclipsed=None, title=""):
         Shaded where True.
     """
     x = _minutes(t)
-    fig, axes = plt.subplots(3, 1, figsize=(WIDTH_IN, 7.0), sharex=True)
+    fig, axes = plt.subplots(3, 1, figsize=(WIDTH_IN, 7.2), sharex=True, dpi=RASTER_DPI)
     rows = ((readings.epd_A * 1e6, "EPD-365 current (µA)"), (readings.bpw_A * 1e6, "BPW 21 current (µA)"),
             (readings.tps_C, "TPS 230 reading (°C)"))
     for ax, (values, label) in zip(axes, rows):
         if eclipsed is not None:
             _shade_eclipse(ax, x, eclipsed, label=ax is axes[0])
         for face in range(6):
-            ax.plot(x, values[:, face], color=FACE_COLORS[face], lw=0.8, label=f"face {face + 1}")
+            ax.plot(x, values[:, face], color=FACE_COLORS[face], lw=0.9, label=f"face {face + 1}",
+                    rasterized=True)
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     axes[-1].set_xlabel("time (min)")
-    axes[0].set_title(title, fontsize="medium")
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    axes[0].set_title(title, fontsize=10)
+    fig.tight_layout(rect=(0, 0.06, 1, 1))
     handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, ncol=7, fontsize="x-small", loc="lower center")
+    fig.legend(handles, labels, ncol=7, fontsize=FONT_PT, loc="lower center", handlelength=1.5,
+               columnspacing=1.0)
+    for line in fig.legends[0].get_lines():
+        line.set_linewidth(2.5)
     return fig
 
 
@@ -165,7 +178,7 @@ def directions_over_time(t, sun_true, sun_est, nadir_true, nadir_est, eclipsed=N
     eclipsed : array_like of bool, optional
     """
     x = _minutes(t)
-    fig, axes = plt.subplots(3, 1, figsize=(WIDTH_IN, 6.6), sharex=True)
+    fig, axes = plt.subplots(3, 1, figsize=(WIDTH_IN, 6.6), sharex=True, dpi=RASTER_DPI)
 
     def elevation(v):
         v = np.asarray(v, dtype=float)
@@ -175,20 +188,23 @@ def directions_over_time(t, sun_true, sun_est, nadir_true, nadir_est, eclipsed=N
         if eclipsed is not None:
             _shade_eclipse(ax, x, eclipsed)
         ax.plot(x, elevation(true), color="k", lw=1, label="true")
-        ax.plot(x, elevation(est), ".", ms=1.5, color="tab:orange" if name == "Sun" else "tab:blue", label="estimated")
+        ax.plot(x, elevation(est), ".", ms=1.5, color=SUN_COLOR if name == "Sun" else NADIR_COLOR,
+                label="estimated", rasterized=True)
         ax.set_ylabel(f"{name} elevation (°)")
         ax.set_ylim(-95, 95)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize="x-small", loc="upper right", markerscale=6)
+        ax.legend(fontsize=FONT_PT, loc="lower center", markerscale=6, ncol=3)
     if eclipsed is not None:
         _shade_eclipse(axes[2], x, eclipsed)
-    axes[2].semilogy(x, angle_between_deg(sun_est, sun_true), ".", ms=1.5, color="tab:orange", label="Sun")
-    axes[2].semilogy(x, angle_between_deg(nadir_est, nadir_true), ".", ms=1.5, color="tab:blue", label="nadir")
+    axes[2].semilogy(x, angle_between_deg(sun_est, sun_true), ".", ms=1.5, color=SUN_COLOR, label="Sun",
+                     rasterized=True)
+    axes[2].semilogy(x, angle_between_deg(nadir_est, nadir_true), ".", ms=1.5, color=NADIR_COLOR,
+                     label="nadir", rasterized=True)
     axes[2].set_ylabel("angular error (°)")
     axes[2].set_xlabel("time (min)")
     axes[2].grid(alpha=0.3, which="both")
-    axes[2].legend(fontsize="x-small", loc="upper right", markerscale=6)
-    axes[0].set_title(title, fontsize="medium")
+    axes[2].legend(fontsize=FONT_PT, loc="lower center", markerscale=6, ncol=3)
+    axes[0].set_title(title, fontsize=10)
     fig.tight_layout()
     return fig
 
@@ -204,34 +220,35 @@ def attitude_errors(t, errors_deg, eclipsed=None, title=""):
     eclipsed : array_like of bool, optional
     """
     x = _minutes(t)
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(WIDTH_IN, 6.0), gridspec_kw={"height_ratios": [1.3, 1]})
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(WIDTH_IN, 6.0), gridspec_kw={"height_ratios": [1.3, 1]},
+                                      dpi=RASTER_DPI)
     first_label, first = next(iter(errors_deg.items()))
     if eclipsed is not None:
         _shade_eclipse(top, x, eclipsed)
     for k, axis in enumerate(("about body X", "about body Y", "about body Z")):
-        top.plot(x, np.asarray(first)[:, k], ".", ms=1.2, label=axis)
+        top.plot(x, np.asarray(first)[:, k], ".", ms=1.2, label=axis, color=AXIS_COLORS[k], rasterized=True)
     top.set_xlabel("time (min)")
     top.set_ylabel("attitude error (°)")
-    top.text(0.01, 0.97, first_label, transform=top.transAxes, va="top", fontsize="small")
+    top.set_title(f"{title}: {first_label}" if title else first_label, fontsize=10)
     top.grid(alpha=0.3)
-    top.legend(fontsize="x-small", ncol=4, loc="upper right", markerscale=6)
+    top.legend(fontsize=FONT_PT, ncol=2, loc="upper center", markerscale=6)  # over the eclipse, if any
     totals = {label: np.linalg.norm(np.asarray(e), axis=-1) for label, e in errors_deg.items()}
     finite = np.concatenate([v[np.isfinite(v)] for v in totals.values()])
     top_edge = np.percentile(finite, 99.5) if finite.size else 1.0
     bins = np.linspace(0, top_edge, 60)
-    for label, total in totals.items():
+    for k, (label, total) in enumerate(totals.items()):
         ok = total[np.isfinite(total)]
-        bottom.hist(ok, bins=bins, histtype="step", lw=1.3, label=f"{label}: median {np.median(ok):.2f}°")
+        bottom.hist(ok, bins=bins, histtype="step", lw=1.3, label=f"{label}: median {np.median(ok):.2f}°",
+                    **METHOD_STYLES[k % len(METHOD_STYLES)])
     bottom.set_xlabel("total attitude error (°)")
     bottom.set_ylabel("samples (count)")
     bottom.grid(alpha=0.3)
-    bottom.legend(fontsize="small")
-    top.set_title(title, fontsize="medium")
+    bottom.legend(fontsize=FONT_PT)
     fig.tight_layout()
     return fig
 
 
-def eclipse_fraction_curves(altitudes_km, beta_deg, analytic, sampled, title=""):
+def eclipse_fraction_curves(altitudes_km, beta_deg, analytic, sampled, title="", sampled_beta_deg=None):
     """Fraction of the orbit in shadow against beta, one line per altitude: analytic lines, sampled markers.
 
     Parameters
@@ -241,7 +258,9 @@ def eclipse_fraction_curves(altitudes_km, beta_deg, analytic, sampled, title="")
     analytic : dict of str -> array_like, shape (A, B)
         By shadow model, :func:`pilsencube.orbit.eclipse_fraction` analytic.
     sampled : dict of str -> array_like, shape (A, B')
-        The same sampled, at ``beta_deg[::k]`` for ``k = B // B'``.
+        The same sampled, at ``sampled_beta_deg``.
+    sampled_beta_deg : array_like, shape (B',), optional
+        Where ``sampled`` was computed; default ``beta_deg[::k]``, the step ``k`` that gives ``B'`` values.
     """
     fig, ax = plt.subplots(figsize=(WIDTH_IN, 3.8))
     beta = np.asarray(beta_deg, dtype=float)
@@ -252,18 +271,24 @@ def eclipse_fraction_curves(altitudes_km, beta_deg, analytic, sampled, title="")
                     label=f"{h:.0f} km" if label == next(iter(analytic)) else None)
     for label, values in sampled.items():
         values = np.asarray(values)
-        step = max(1, len(beta) // values.shape[1])
+        if sampled_beta_deg is None:
+            step = next(k for k in range(1, len(beta) + 1) if len(beta[::k]) <= values.shape[1])
+            where = beta[::step]
+        else:
+            where = np.asarray(sampled_beta_deg, dtype=float)
+        if where.shape != values.shape[1:]:
+            raise ValueError(f"sampled has {values.shape[1]} betas per altitude, sampled_beta_deg {where.size}")
         for k in range(len(altitudes_km)):
-            ax.plot(beta[::step][:values.shape[1]], 100 * values[k], "o" if label == "cylindrical" else "x",
-                    color=f"C{k}", ms=3.5, mfc="none")
+            ax.plot(where, 100 * values[k], "o" if label == "cylindrical" else "x",
+                    color=f"C{k}", ms=4, mfc="none")
     ax.plot([], [], "k-", label="analytic, cylindrical")
     ax.plot([], [], "k:", label="analytic, conical")
-    ax.plot([], [], "ko", mfc="none", ms=3.5, label="sampled orbit, cylindrical")
-    ax.plot([], [], "kx", ms=3.5, label="sampled orbit, conical")
+    ax.plot([], [], "ko", mfc="none", ms=4, label="sampled orbit, cylindrical")
+    ax.plot([], [], "kx", ms=4, label="sampled orbit, conical")
     ax.set_xlabel("β angle (°)")
     ax.set_ylabel("orbit in shadow (%)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize="x-small", ncol=2)
-    ax.set_title(title, fontsize="medium")
+    ax.legend(fontsize=FONT_PT, ncol=2, loc="lower left")
+    ax.set_title(title, fontsize=10)
     fig.tight_layout()
     return fig

@@ -378,3 +378,27 @@ def test_error_study_names_its_own_bad_argument():
         pc.evaluate.error_study(scene, method="ml", fit=("albedoo",))
     with pytest.raises(ValueError, match="error_study: fit is for method='ml'"):
         pc.evaluate.error_study(scene, method="vector", fit=("albedo",))
+
+
+def test_module_tables_cannot_be_written():
+    from pilsencube import likelihood
+    from pilsencube import thesis_data as td
+    from pilsencube.geometry import EXPLORER_SLIDERS
+
+    with pytest.raises(ValueError, match="read-only"):
+        td.D5_EPD_A[0] = 0.0
+    with pytest.raises(ValueError, match="read-only"):
+        td.C1_CURRENT_A[("EPD", "sun")][0] = 0.0
+    with pytest.raises(ValueError, match="read-only"):
+        likelihood.STEPS[5] = 0.0
+    with pytest.raises(TypeError):
+        EXPLORER_SLIDERS["sun_az_deg"] = (0.0, 1.0, 1.0, 0.0)
+    with pytest.raises(TypeError):
+        td.D5_OUTPUT_DEG["AZsunEPD"] = 0.0
+    with pytest.raises(TypeError):
+        td.WORKED_EXAMPLES[next(iter(td.WORKED_EXAMPLES))][0]["x"] = 1.0
+    for name in dir(td):
+        value = getattr(td, name)
+        if name.isupper():
+            assert not isinstance(value, (dict, list)), name
+            assert not isinstance(value, np.ndarray) or not value.flags.writeable, name

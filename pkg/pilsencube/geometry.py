@@ -6,6 +6,7 @@ carries ``[az, el] = [0, 0]``; azimuth grows from face 1 towards face 2; face 5 
 5 = +Z, 6 = -Z, with ``az = atan2(y, x)`` and ``el = asin(z)``.
 """
 from itertools import permutations, product
+from types import MappingProxyType
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -223,15 +224,15 @@ def face_permutation(rotation):
 
 
 #: The explorers' controls (:class:`pilsencube.widgets.CubeExplorer` and :mod:`pilsencube.web`), in the frame of
-#: :func:`body_vectors`: name -> (min, max, step, default); degrees and km.
-EXPLORER_SLIDERS = {
+#: :func:`body_vectors`: name -> (min, max, step, default); degrees and km. Read-only.
+EXPLORER_SLIDERS = MappingProxyType({
     "sun_az_deg": (0.0, 360.0, 1.0, 30.0),
     "sun_el_deg": (-90.0, 90.0, 1.0, 20.0),
     "yaw_deg": (-180.0, 180.0, 1.0, 20.0),
     "pitch_deg": (-90.0, 90.0, 1.0, -30.0),
     "roll_deg": (-180.0, 180.0, 1.0, 10.0),
     "altitude_km": (200.0, 2000.0, 10.0, 600.0),
-}
+})
 
 #: The explorer's reference frame has the Earth straight below: nadir = -Z_ref.
 NADIR_REF = np.array([0.0, 0.0, -1.0])

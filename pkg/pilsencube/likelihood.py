@@ -19,6 +19,7 @@ PARAMETERS = ("sun_1", "sun_2", "nadir_1", "nadir_2", "albedo", "earth_temperatu
 #: responses up in a 2048-row table (nearest row), so its readings step on scales below ~1e-4 rad; 1e-3 rad
 #: (0.06 deg) spans many steps, and stays far below the scale on which the readings curve.
 STEPS = np.array([1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 0.05])
+STEPS.setflags(write=False)
 
 
 def tangent_basis(v):
@@ -42,7 +43,7 @@ def stacked(readings):
 
 
 def unstacked(values, model=None):
-    """:func:`stacked` back into :class:`Readings`."""
+    """:func:`stacked` back into :class:`~pilsencube.scene.Readings`."""
     return Readings(*(values[..., 6 * k:6 * k + 6] for k in range(3)), model=model)
 
 

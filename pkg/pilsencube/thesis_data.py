@@ -3,6 +3,8 @@
 These numbers are what the package is compared against (:func:`pilsencube.reproduce`) and what the
 ``model="thesis"`` forward model interpolates; nothing else in the package types them in.
 """
+from types import MappingProxyType
+
 import numpy as np
 
 #: Table C.1 (after Kandimala 2012): angle of incidence from the face normal, deg.
@@ -218,3 +220,22 @@ WORKED_EXAMPLES = {
 #: Chapter 6's second example (lines 897-915): "the error is at least / at most 37.5" on face 3,
 #: printed without the readings that produce it.
 CH6_SUN_ERROR_DEG = 37.5
+
+
+def _frozen(value):
+    """``value`` made read-only all the way down: arrays unwritable, dicts mapping proxies, lists tuples."""
+    if isinstance(value, np.ndarray):
+        value.setflags(write=False)
+        return value
+    if isinstance(value, dict):
+        return MappingProxyType({key: _frozen(item) for key, item in value.items()})
+    if isinstance(value, (list, tuple)):
+        return tuple(_frozen(item) for item in value)
+    return value
+
+
+# The printed numbers are read, never written: a caller's slip (``td.D5_EPD_A[0] = 0``) would change every
+# later result of the session.
+for _name in [name for name in globals() if name.isupper()]:
+    globals()[_name] = _frozen(globals()[_name])
+del _name

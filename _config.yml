@@ -39,7 +39,8 @@ html:
     Code: BSD 3-Clause. Cite with the repository's CITATION.cff.</p>
 
 sphinx:
-  extra_extensions: [sphinx_exercise, sphinx_togglebutton]
+  # autodoc + numpydoc: the API reference (book/api/) from the package's numpydoc docstrings.
+  extra_extensions: [sphinx_exercise, sphinx_togglebutton, sphinx.ext.autodoc, numpydoc]
   local_extensions:
     unique_scripts: book/_ext
     offline: book/_ext  # MathJax from the book itself; no widget state, no CDN links (see its docstring)
@@ -55,3 +56,11 @@ sphinx:
     nb_execution_show_tb: true
     html_show_copyright: false
     suppress_warnings: ["mystnb.unknown_mime_type"]
+    numpydoc_show_class_members: false  # a class's methods are documented once, under it
+    numpydoc_class_members_toctree: false
+    add_module_names: false
+    autodoc_member_order: bysource
+    # The book builds offline: numpy's, scipy's, ... inventories cannot be fetched, so references to their
+    # objects in the docstrings' types stay plain text; every pilsencube reference must resolve.
+    nitpick_ignore_regex:
+      - ["py:.*", "(numpy|scipy|matplotlib|skyfield|sgp4|IPython|ipywidgets)([.].*)?"]

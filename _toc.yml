@@ -17,6 +17,36 @@ parts:
       - file: notebooks/reproduction
       - file: book/errata
       - file: book/references
+      - file: book/api/index
+        sections:
+          - file: book/api/attitude
+          - file: book/api/attitude-common
+          - file: book/api/attitude-least_squares
+          - file: book/api/attitude-ml
+          - file: book/api/attitude-onboard
+          - file: book/api/attitude-thesis
+          - file: book/api/attitude-vector
+          - file: book/api/cli
+          - file: book/api/constants
+          - file: book/api/detectors
+          - file: book/api/earth
+          - file: book/api/electronics
+          - file: book/api/evaluate
+          - file: book/api/geometry
+          - file: book/api/likelihood
+          - file: book/api/lut
+          - file: book/api/noise
+          - file: book/api/orbit
+          - file: book/api/orbit_plots
+          - file: book/api/plotting
+          - file: book/api/quantize
+          - file: book/api/reproduce
+          - file: book/api/scene
+          - file: book/api/spectra
+          - file: book/api/thesis_data
+          - file: book/api/web
+          - file: book/api/web-data
+          - file: book/api/widgets
       - file: book/glossary
       - file: book/run
       - file: book/teaching

@@ -114,7 +114,7 @@ EPD365 = Detector(
                "capacitance_F": 250e-12},
 )
 """EPD-365 (Epigap, GaP Schottky + UG-11). Spectral response: a peak of 0.07 A/W at 365 nm with
-generalised-Gaussian flanks exp(-(|d|/w)^p), one exponent p (~3.2) for both sides, widths set so the
+generalised-Gaussian flanks ``exp(-(|d|/w)^p)``, one exponent p (~3.2) for both sides, widths set so the
 curve is 1 % at 245 and 400 nm and its 50 % width is 85 nm (the three datasheet facts). Angular
 response cos^n, 50 % at the 50 deg acceptance angle."""
 

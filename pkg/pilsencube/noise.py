@@ -151,7 +151,7 @@ def table_c2_snr_db():
 
 
 def angle_uncertainty_deg(angle_deg, reading, sigma):
-    """sigma_theta = sigma_reading / |d reading / d theta| on a grid of angles, deg.
+    """sigma_theta = sigma_reading / abs(d reading / d theta) on a grid of angles, deg.
 
     Parameters
     ----------
@@ -180,7 +180,7 @@ def _clipped_input_V(channel, adc, signal, temperature_K):
 
 def photodiode_angle_uncertainty_deg(angle_deg, current_A, detector, convention="corrected",
                                      electronics=THESIS_ELECTRONICS, method="two_impedances"):
-    """Angular uncertainty of one photodiode reading, sigma / |d reading / d theta|, deg.
+    """Angular uncertainty of one photodiode reading, sigma / abs(d reading / d theta), deg.
 
     Parameters
     ----------

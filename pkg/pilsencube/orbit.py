@@ -734,7 +734,7 @@ class RigidBodyMotion:
         return self.rotation
 
 
-#: The most a :func:`rigid_body_motion` call integrates: |w0| (I_max / I_min) times the span, rad (3200 turns;
+#: The most a :func:`rigid_body_motion` call integrates: ``|w0| I_max / I_min`` times the span, rad (3200 turns;
 #: a day at 0.14 rad/s is 12 000 rad).
 MAX_ROTATION_RAD = 2e4
 

@@ -954,7 +954,7 @@ def lookup_tables(rule="thesis"):
 
 
 def rule_azimuth_error_map(step_deg=2.0, ax=None):
-    """|Azimuth error| of the sec. 5.3.2 rules with exact angles, over azimuth and elevation.
+    """Absolute azimuth error of the sec. 5.3.2 rules with exact angles, over azimuth and elevation.
 
     Parameters
     ----------

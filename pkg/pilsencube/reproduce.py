@@ -73,7 +73,7 @@ class Record:
         The package's value; NaN where the thesis does not print the inputs it needs (the note says).
     unit : str
     rel_error : float
-        (value - thesis) / |thesis|.
+        ``(value - thesis) / |thesis|``.
     note : str
         Why this record differs (or what it shows), ending with the erratum: ``see erratum E<n>``.
     source : str

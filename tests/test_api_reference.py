@@ -1,0 +1,48 @@
+"""The API reference (book/api/): a page per module of the package, generated from its docstrings."""
+import importlib
+import pkgutil
+import re
+from pathlib import Path
+
+import pytest
+
+import pilsencube
+from test_book import HTML
+
+ROOT = Path(__file__).resolve().parents[1]
+MODULES = sorted(m.name for m in pkgutil.walk_packages(pilsencube.__path__, "pilsencube."))
+
+
+def _page(module):
+    return ROOT / "book" / "api" / (module.removeprefix("pilsencube.").replace(".", "-") + ".md")
+
+
+@pytest.mark.parametrize("module", MODULES)
+def test_every_module_has_a_page_in_the_table_of_contents(module):
+    page = _page(module)
+    assert page.is_file(), f"no API page for {module}"
+    assert f".. automodule:: {module}\n" in page.read_text()
+    toc = (ROOT / "_toc.yml").read_text()
+    assert f"file: book/api/{page.stem}\n" in toc, f"{page.name} is not in _toc.yml"
+
+
+def test_the_top_level_names_point_to_their_modules():
+    text = (ROOT / "book" / "api" / "index.md").read_text()
+    for name in pilsencube.__all__:
+        obj = getattr(pilsencube, name)
+        home = getattr(obj, "__module__", "pilsencube.geometry") if callable(obj) else "pilsencube.geometry"
+        assert f"`{home}.{name}`" in text, f"pc.{name} is not pointed to {home}"
+        assert home in MODULES and hasattr(importlib.import_module(home), name)
+
+
+@pytest.mark.parametrize("module", ["pilsencube.scene", "pilsencube.attitude", "pilsencube.orbit"])
+def test_built_pages_document_the_functions(module):
+    html = HTML / "book" / "api" / (_page(module).stem + ".html")
+    assert html.is_file(), f"{html} not built: run make book"
+    text = html.read_text()
+    public = [n for n, obj in vars(importlib.import_module(module)).items()
+              if not n.startswith("_") and callable(obj) and getattr(obj, "__module__", "") == module]
+    assert public
+    missing = [n for n in public if f'id="{module}.{n}"' not in text]
+    assert not missing, f"{module}: not documented on its page: {missing}"
+    assert re.search(r"Parameters", text), "numpydoc sections rendered"

@@ -472,7 +472,7 @@ export function mount(root, dataText, initial = {}, options = {}) {
     }
   }
   const why = compact ? el("p", { class: "pc-why" }, side) : null;
-  const tvis = String(d.tvis_earth_C).replace("-", "\u2212");  // the thermopile's "sees the Earth" limit, deg C
+  const tvis = String(d.tvis_earth_C).replace("-", "\u2212");  // the thermopile's "sees the Earth" limit
   const panels = el("div", { class: "pc-panels" }, host);
   const readTable = el("table", { class: "pc-readings" }, compact ? panels : side);
   const head = el("tr", {}, el("thead", {}, readTable));
@@ -489,7 +489,7 @@ export function mount(root, dataText, initial = {}, options = {}) {
     for (let f = 0; f < 6; f++) { const tr = el("tr", {}, t); el("th", { text: String(f + 1) }, tr); rows.push([el("td", {}, tr), el("td", { class: "pc-bits" }, tr)]); }
     codeCells[name] = { rows, hex: el("div", { class: "pc-hex" }, box), lut: el("div", { class: "pc-lut" }, box) };
     if (name.endsWith("sun")) {
-      el("div", { class: "pc-note", text: `barred: its thermopile reads above ${tvis} °C, taken for the Earth` }, box);
+      el("div", { class: "pc-note", text: `barred: its thermopile reads above ${tvis}\u00a0°C, taken for the Earth` }, box);
     }
   }
   const eh = el("tr", {}, el("thead", {}, est));
@@ -540,7 +540,7 @@ export function mount(root, dataText, initial = {}, options = {}) {
       codes.forEach((k, f) => {
         const barred = sunMatrix && k === 31 && r.readings.tps_C[f] > d.tvis_earth_C;
         setText(cc.rows[f][0], k === 31 ? (barred ? "31 (barred)" : "31 (not used)") : String(k));
-        setAttr(cc.rows[f][0], "title", barred ? `TPS ${fmt(r.readings.tps_C[f])} °C > ${tvis} °C: taken for the Earth` : "");
+        setAttr(cc.rows[f][0], "title", barred ? `TPS ${fmt(r.readings.tps_C[f])} °C > ${tvis}\u00a0°C: taken for the Earth` : "");
         setText(cc.rows[f][1], k.toString(2).padStart(5, "0"));
       });
       const w = r.unique_vectors[name];
@@ -561,8 +561,8 @@ export function mount(root, dataText, initial = {}, options = {}) {
       const faces = (list) => (list.length > 1 ? "faces " : "face ") + list.map((f) => f + 1).join(", ");
       setText(why, r.eclipsed ? "The Sun is behind the Earth: no face can see it."
         : barred.length === lit.length ? `The Sun lights ${faces(lit)}, and none is left for it: a face whose `
-          + `thermopile reads above ${tvis} °C is taken for the Earth and barred from the Sun.`
-        : barred.length ? `Barred from the Sun (thermopile above ${tvis} °C, taken for the Earth): ${faces(barred)}.`
+          + `thermopile reads above ${tvis}\u00a0°C is taken for the Earth and barred from the Sun.`
+        : barred.length ? `Barred from the Sun (thermopile above ${tvis}\u00a0°C, taken for the Earth): ${faces(barred)}.`
         : "No face the Sun lights is barred.");
     }
     setText(estCells.Sun[0], `${fmt(st.truth.sun_az)}, ${fmt(st.truth.sun_el)}`);

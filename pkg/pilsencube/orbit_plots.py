@@ -186,14 +186,13 @@ def directions_over_time(t, sun_true, sun_est, nadir_true, nadir_est, eclipsed=N
 
     for ax, (true, est, name) in zip(axes[:2], ((sun_true, sun_est, "Sun"), (nadir_true, nadir_est, "nadir"))):
         if eclipsed is not None:
-            _shade_eclipse(ax, x, eclipsed)
-        ax.plot(x, elevation(true), color="k", lw=1, label="true")
+            _shade_eclipse(ax, x, eclipsed, label=ax is axes[0])
+        ax.plot(x, elevation(true), color="k", lw=1, label="true" if ax is axes[0] else None)
         ax.plot(x, elevation(est), ".", ms=1.5, color=SUN_COLOR if name == "Sun" else NADIR_COLOR,
-                label="estimated", rasterized=True)
+                label=f"{name}, estimated", rasterized=True)
         ax.set_ylabel(f"{name} elevation (°)")
         ax.set_ylim(-95, 95)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=FONT_PT, loc="lower center", markerscale=6, ncol=3)
     if eclipsed is not None:
         _shade_eclipse(axes[2], x, eclipsed)
     axes[2].semilogy(x, angle_between_deg(sun_est, sun_true), ".", ms=1.5, color=SUN_COLOR, label="Sun",
@@ -203,9 +202,10 @@ def directions_over_time(t, sun_true, sun_est, nadir_true, nadir_est, eclipsed=N
     axes[2].set_ylabel("angular error (°)")
     axes[2].set_xlabel("time (min)")
     axes[2].grid(alpha=0.3, which="both")
-    axes[2].legend(fontsize=FONT_PT, loc="lower center", markerscale=6, ncol=3)
     axes[0].set_title(title, fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    handles, labels = [sum(pair, []) for pair in zip(*(ax.get_legend_handles_labels() for ax in axes[:2]))]
+    fig.legend(handles, labels, ncol=4, fontsize=FONT_PT, loc="lower center", markerscale=6)
     return fig
 
 
@@ -262,7 +262,7 @@ def eclipse_fraction_curves(altitudes_km, beta_deg, analytic, sampled, title="",
     sampled_beta_deg : array_like, shape (B',), optional
         Where ``sampled`` was computed; default ``beta_deg[::k]``, the step ``k`` that gives ``B'`` values.
     """
-    fig, ax = plt.subplots(figsize=(WIDTH_IN, 3.8))
+    fig, ax = plt.subplots(figsize=(WIDTH_IN, 4.4))
     beta = np.asarray(beta_deg, dtype=float)
     styles = {"cylindrical": "-", "conical": ":"}
     for label, values in analytic.items():
@@ -288,7 +288,7 @@ def eclipse_fraction_curves(altitudes_km, beta_deg, analytic, sampled, title="",
     ax.set_xlabel("β angle (°)")
     ax.set_ylabel("orbit in shadow (%)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=FONT_PT, ncol=2, loc="lower left")
+    ax.legend(fontsize=FONT_PT, ncol=4, loc="upper center", bbox_to_anchor=(0.5, -0.17))  # clear of the lines
     ax.set_title(title, fontsize=10)
     fig.tight_layout()
     return fig

@@ -402,3 +402,50 @@ def test_module_tables_cannot_be_written():
         if name.isupper():
             assert not isinstance(value, (dict, list)), name
             assert not isinstance(value, np.ndarray) or not value.flags.writeable, name
+
+
+# ------------------------------------------------------------------------- weak: the CLI
+@pytest.mark.parametrize("word", ["-0x1", "-1", "-3FFFFFFF"])
+def test_decode_names_a_negative_word(word, capsys):
+    from pilsencube import cli
+
+    assert cli.main(["decode", "0x0CCFFE7F", word]) == 2
+    err = capsys.readouterr().err
+    assert f"{word!r} is negative" in err and "required" not in err
+
+
+@pytest.mark.parametrize("codes, note", [([0] * 6, "6 faces lit"), ([3, 4, 5, 6, 31, 31], "4 faces lit"),
+                                         ([31, 31, 31, 31, 3, 4], "faces 5 and 6 both lit")])
+def test_decode_calls_words_no_source_makes_undetermined(codes, note, capsys):
+    from pilsencube import cli
+    from pilsencube import quantize as q
+
+    word = f"0x{int(q.pack(np.array(codes))):08X}"
+    assert cli.main(["decode", "--json", word]) == 0
+    (record,) = json.loads(capsys.readouterr().out)
+    assert record["azimuth_deg"] is None and record["elevation_deg"] is None and note in record["note"]
+    assert cli.main(["decode", "0x0CCFFE7F"]) == 0
+    assert "azimuth 32.5°" in capsys.readouterr().out  # a word one source makes: answered as before
+
+
+# ---------------------------------------------------------------- weak: shadows and explorer frame
+@pytest.mark.parametrize("shadow", orbit.SHADOWS)
+def test_sunlit_fraction_inside_the_earth_is_nan_in_both_models(shadow):
+    sun = np.array([1.496e11, 0.0, 0.0])
+    inside = np.array([[0.0, 0.0, 0.0], [7000.0, 0.0, 0.0], [-6e6, 0.0, 0.0], [7e6, 0.0, 0.0], [-7e6, 0.0, 0.0]])
+    lit = orbit.sunlit_fraction(inside, sun, shadow)
+    assert np.all(np.isnan(lit[:3]))
+    assert lit[3] == 1.0 and lit[4] == 0.0
+
+
+def test_body_vectors_name_the_bad_angle():
+    from pilsencube.geometry import body_vectors
+
+    with pytest.raises(ValueError, match="sun_az_deg must be finite"):
+        body_vectors(np.nan, 0.0, 0.0, 0.0, 0.0)
+    with pytest.raises(ValueError, match="sun_el_deg must be within"):
+        body_vectors(0.0, 500.0, 0.0, 0.0, 0.0)
+    with pytest.raises(ValueError, match="sun_az_deg must be a real number"):
+        body_vectors("abc", 0.0, 0.0, 0.0, 0.0)
+    with pytest.raises(ValueError, match="roll_deg must be finite"):
+        body_vectors(0.0, 0.0, 0.0, 0.0, np.inf)

@@ -3,7 +3,12 @@
     pilsencube reproduce [--json]          every thesis number next to the package's value
     pilsencube lut --c FILE [--rule R]     write the on-board look-up tables as a C99 header (- : stdout)
     pilsencube decode HEX [HEX ...] [--json]   azimuth and elevation of 30-bit unique vectors
+
+A word no single source can make (more than three faces lit, or faces 5 and 6 both lit: the Sun lights
+at most one face of each opposite pair, the on-board procedure uses two side faces and one of 5/6 for
+the Earth) decodes as undetermined, with a note saying why.
 """
+import re
 import argparse
 import json
 import os
@@ -15,6 +20,7 @@ from . import __version__
 from .attitude.onboard import earth_threshold_C
 from .thesis_data import TVIS_EARTH_C
 from .lut import UNDEFINED, c_header, lookup_cdeg
+from .quantize import CODE_UNLIT
 from .reproduce import format_table, reproduce
 
 
@@ -49,16 +55,28 @@ def _json_safe(value):
     return value
 
 
+def _impossible(codes):
+    """Why no single source makes these six codes (None if one can): lit faces are those coded 0-18."""
+    lit = [face + 1 for face, c in enumerate(codes) if c < CODE_UNLIT]
+    if len(lit) > 3:
+        return f"{len(lit)} faces lit: one source lights at most three"
+    if 5 in lit and 6 in lit:
+        return "faces 5 and 6 both lit: one source lights at most one of them"
+    return None
+
+
 def _decode(vectors, as_json, rule):
     parsed = [_parse_vector(v) for v in vectors]
     az, el = lookup_cdeg(np.array([p[0] for p in parsed], dtype=np.int64), rule)
     out = []
     for text, (value, codes), a, e in zip(vectors, parsed, az, el):
+        note = _impossible(codes)
         out.append({
             "vector": f"0x{value:08X}",
             "codes": codes,
-            "azimuth_deg": None if a == UNDEFINED else a / 100,
-            "elevation_deg": None if e == UNDEFINED else e / 100,
+            "azimuth_deg": None if a == UNDEFINED or note else a / 100,
+            "elevation_deg": None if e == UNDEFINED or note else e / 100,
+            "note": note,
         })
     if as_json:
         json.dump(out, sys.stdout, indent=1)
@@ -68,7 +86,8 @@ def _decode(vectors, as_json, rule):
         az_txt = "undetermined" if rec["azimuth_deg"] is None else f"{rec['azimuth_deg']:.1f}°"
         el_txt = "undetermined" if rec["elevation_deg"] is None else f"{rec['elevation_deg']:.1f}°"
         codes = " ".join(f"{c:2d}" for c in rec["codes"])
-        print(f"{rec['vector']}  codes [{codes}]  azimuth {az_txt}  elevation {el_txt}")
+        print(f"{rec['vector']}  codes [{codes}]  azimuth {az_txt}  elevation {el_txt}"
+              + (f"  ({rec['note']})" if rec["note"] else ""))
 
 
 def main(argv=None):
@@ -89,6 +108,14 @@ def main(argv=None):
 
 
 def _run(argv):
+    words = sys.argv[1:] if argv is None else list(argv)
+    if words[:1] == ["decode"]:
+        # argparse takes "-0x1" for an unknown option and says a HEX is missing: name the word instead.
+        negative = [w for w in words[1:] if re.fullmatch(r"-(0[xX])?[0-9a-fA-F]+", w)]
+        if negative:
+            print(f"pilsencube decode: error: {negative[0]!r} is negative: a unique vector is a 30-bit unsigned "
+                  "word (0 ... 0x3FFFFFFF)", file=sys.stderr)
+            return 2
     parser = argparse.ArgumentParser(prog="pilsencube", description="PilsenCUBE optical attitude tools")
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)

@@ -258,8 +258,24 @@ def body_vectors(sun_az_deg, sun_el_deg, yaw_deg, pitch_deg, roll_deg):
         Unit vectors in the body frame.
     rotation : scipy.spatial.transform.Rotation
         Body to reference; a single rotation for scalar input, else one per scene (flattened batch).
+
+    Raises
+    ------
+    ValueError
+        Naming the angle: not a real number, not finite, ``sun_el_deg`` outside [-90, 90], or shapes that
+        do not broadcast.
     """
-    angles = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (sun_az_deg, sun_el_deg, yaw_deg, pitch_deg, roll_deg)))
+    names = ("sun_az_deg", "sun_el_deg", "yaw_deg", "pitch_deg", "roll_deg")
+    values = [as_float_array(a, name) for a, name in zip((sun_az_deg, sun_el_deg, yaw_deg, pitch_deg, roll_deg), names)]
+    for name, value in zip(names, values):
+        if not np.all(np.isfinite(value)):
+            raise ValueError(f"{name} must be finite")
+    if np.any(np.abs(values[1]) > 90.0):
+        raise ValueError("sun_el_deg must be within [-90, 90]")
+    try:
+        angles = np.broadcast_arrays(*values)
+    except ValueError:
+        raise ValueError(f"{', '.join(names)} do not broadcast: shapes {[v.shape for v in values]}") from None
     shape = angles[0].shape
     euler = np.stack(angles[2:], axis=-1)
     if not np.all(np.isfinite(euler)):

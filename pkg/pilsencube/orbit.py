@@ -578,6 +578,8 @@ def sunlit_fraction(position_m, sun_position_m, shadow="conical"):
     Returns
     -------
     ndarray, shape (...)
+        NaN for a position inside the Earth (|r| < 6371 km: no model holds there, and a position in km
+        instead of m lands there), in both models.
 
     References
     ----------
@@ -588,17 +590,24 @@ def sunlit_fraction(position_m, sun_position_m, shadow="conical"):
         raise ValueError(f"shadow must be one of {SHADOWS}, got {shadow!r}")
     r = as_float_array(position_m, "position_m")
     sun = as_float_array(sun_position_m, "sun_position_m")
+    for name, value in (("position_m", r), ("sun_position_m", sun)):
+        if value.ndim == 0 or value.shape[-1] != 3:
+            raise ValueError(f"{name} must have shape (..., 3), got {value.shape}")
+    inside = np.linalg.norm(r, axis=-1) < EARTH_RADIUS_M
     if shadow == "cylindrical":
         s = sun / np.linalg.norm(sun, axis=-1, keepdims=True)
         along = np.sum(r * s, axis=-1)
         across = np.linalg.norm(r - along[..., None] * s, axis=-1)
-        return np.where((along < 0) & (across < EARTH_RADIUS_M), 0.0, 1.0)
+        lit = np.where((along < 0) & (across < EARTH_RADIUS_M), 0.0, 1.0)
+        return np.where(inside, np.nan, lit) if np.any(inside) else lit
     to_sun = sun - r
     d_sun, d_earth = np.linalg.norm(to_sun, axis=-1), np.linalg.norm(r, axis=-1)
-    sun_radius = np.arcsin(SUN_RADIUS_M / d_sun)
-    earth_radius = np.arcsin(np.clip(EARTH_RADIUS_M / d_earth, -1, 1))
-    separation = np.arccos(np.clip(-np.sum(r * to_sun, axis=-1) / (d_sun * d_earth), -1, 1))
-    return 1.0 - _disk_overlap_fraction(sun_radius, earth_radius, separation)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        sun_radius = np.arcsin(SUN_RADIUS_M / d_sun)
+        earth_radius = np.arcsin(np.clip(EARTH_RADIUS_M / d_earth, -1, 1))
+        separation = np.arccos(np.clip(-np.sum(r * to_sun, axis=-1) / (d_sun * d_earth), -1, 1))
+    lit = 1.0 - _disk_overlap_fraction(sun_radius, earth_radius, separation)
+    return np.where(inside, np.nan, lit) if np.any(inside) else lit
 
 
 def eclipse_fraction(altitude_km, beta_deg, shadow="cylindrical", method="analytic", samples=5760):

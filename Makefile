@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: book test chromium mathjax lint dist lab student clean
+.PHONY: book pdf poppler test chromium mathjax lint dist lab student clean
 
 # MathJax, served by the book itself (book/_ext/offline.py copies it into the build): from the npm
 # registry into a git-ignored folder, never committed. Needs npm (Node.js).
@@ -29,6 +29,19 @@ $(BOOK_STAMP): $(STAMP) $(MATHJAX) $(BOOK_SOURCES)
 	$(VENV)/bin/jupyter-book build . --warningiserror --nitpick --keep-going
 	touch $@
 
+# The book as one PDF (tools/pdf.py): the single-page HTML build, from the same executed notebooks as the HTML
+# (its doctrees: nothing runs again), printed by Chromium; pdftotext (poppler-utils) finds each chapter's page.
+PDF := _build/pdf/book.pdf
+pdf: $(PDF)
+$(PDF): $(BOOK_STAMP) tools/pdf.py | chromium poppler
+	$(VENV)/bin/jupyter-book build . --builder singlehtml --warningiserror --keep-going
+	CHROMIUM="$$(cat $(VENV)/chromium)" $(PY) tools/pdf.py
+
+# poppler-utils (pdftotext, pdftoppm): from Debian when missing, as root (CI); otherwise say how to get it.
+poppler:
+	@command -v pdftotext >/dev/null || { [ "$$(id -u)" = 0 ] && apt-get update -qq && \
+	  apt-get install -y -qq poppler-utils >/dev/null; } || { echo "make: pdftotext is needed: apt-get install poppler-utils"; exit 1; }
+
 # The linter (its settings are pyproject.toml's [tool.ruff]).
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .
@@ -52,7 +65,7 @@ chromium: $(STAMP)
 
 # All tests, including the book build (above) and the headless-Chromium check of its pages, the linter and
 # the package's distributions.
-test: chromium lint dist book
+test: chromium lint dist book pdf
 	CHROMIUM="$$(cat $(VENV)/chromium)" $(PY) -m pytest -q
 
 # The chapters as plain Jupyter notebooks (no MyST left as raw text) for a course: student/ without the

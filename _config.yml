@@ -46,6 +46,7 @@ sphinx:
     offline: book/_ext  # MathJax from the book itself; no widget state, no CDN links (see its docstring)
     reading: book/_ext  # book/_ext/static/reading.css: code fits the column, inline code wraps on phones
     author_year_bibliography: book/_ext  # author-year labels in the reference list (book/references.md)
+    print_pdf: book/_ext  # the single-page HTML that make pdf prints: hidden code cells left out
   config:
     html_extra_path: ["book/_extra"]  # favicon.ico at the root, for pages without a <link rel=icon>
     html_context:

@@ -449,3 +449,13 @@ def test_body_vectors_name_the_bad_angle():
         body_vectors("abc", 0.0, 0.0, 0.0, 0.0)
     with pytest.raises(ValueError, match="roll_deg must be finite"):
         body_vectors(0.0, 0.0, 0.0, 0.0, np.inf)
+
+
+def test_seconds_since_over_more_than_292_years_does_not_wrap():
+    # timedelta64[ns] holds +-292 years: 1678 -> 2261 wrapped to a negative span (found by test_properties).
+    first, last = np.datetime64("1678-01-01T00:00:00.5"), np.datetime64("2261-12-31T23:59:59.25")
+    exact = (last.astype("datetime64[s]").astype(np.int64) - first.astype("datetime64[s]").astype(np.int64)) - 0.25
+    assert orbit.seconds_since(last, first) == pytest.approx(exact, abs=1e-5)
+    assert orbit.seconds_since(first, last) == pytest.approx(-exact, abs=1e-5)
+    t = orbit.time_range(np.datetime64("2026-01-01"), 600.0, 7.0)
+    np.testing.assert_array_equal(orbit.seconds_since(t, t[0]), np.arange(0.0, 600.0, 7.0))

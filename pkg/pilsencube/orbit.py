@@ -132,15 +132,26 @@ def time_range(start, duration_s, step_s):
     if duration / step > MAX_TIMES:
         raise ValueError(f"time_range would make {duration / step:.3g} times, more than MAX_TIMES = {MAX_TIMES:g}: "
                          "a longer step_s?")
-    if seconds_since(begin, FIRST_TIME) + duration > seconds_since(LAST_TIME, FIRST_TIME):
-        raise ValueError(f"time_range ends after {LAST_TIME} (numpy's datetime64[ns] range)")
+    if begin.astype("datetime64[s]").astype(np.int64) + duration > LAST_TIME.astype(np.int64):
+        raise ValueError(f"start + duration_s ends after {LAST_TIME} (numpy's datetime64[ns] range)")
     offsets = np.arange(0.0, duration, step)
     return begin + np.round(offsets * 1e9).astype("timedelta64[ns]")
 
 
 def seconds_since(t, epoch):
-    """Seconds from ``epoch`` to ``t`` (float array), both datetime64 UTC."""
-    return (as_times(t) - as_times(epoch)).astype("timedelta64[ns]").astype(float) / 1e9
+    """Seconds from ``epoch`` to ``t`` (float array), both datetime64 UTC.
+
+    Spans beyond 292 years (which ``timedelta64[ns]`` cannot hold) are taken as whole seconds plus the
+    nanoseconds left over, without wrapping.
+    """
+    times, start = as_times(t), as_times(epoch)
+    rough = (times.view(np.int64).astype(float) - start.view(np.int64).astype(float)) / 1e9
+    if np.all(np.abs(rough) < 9e9):
+        return (times - start).astype("timedelta64[ns]").astype(float) / 1e9
+    whole_t, whole_start = times.astype("datetime64[s]"), start.astype("datetime64[s]")
+    left_t = (times - whole_t.astype("datetime64[ns]")).astype(np.int64)
+    left_start = (start - whole_start.astype("datetime64[ns]")).astype(np.int64)
+    return (whole_t - whole_start).astype(np.int64).astype(float) + (left_t - left_start) / 1e9
 
 
 def julian_date_utc(t):

@@ -36,6 +36,7 @@ pdf: $(PDF)
 $(PDF): $(BOOK_STAMP) tools/pdf.py | chromium poppler
 	$(VENV)/bin/jupyter-book build . --builder singlehtml --warningiserror --keep-going
 	CHROMIUM="$$(cat $(VENV)/chromium)" $(PY) tools/pdf.py
+	cp $(PDF) _build/html/pilsencube-book.pdf  # published beside the HTML; the intro links to it
 
 # poppler-utils (pdftotext, pdftoppm): from Debian when missing, as root (CI); otherwise say how to get it.
 poppler:

@@ -141,3 +141,10 @@ def test_the_book_is_built_again_only_when_a_source_changed():
     assert "jupyter-book build" not in _make("book"), "make book would execute the notebooks again"
     for source in ("notebooks/01_sources.ipynb", "book/intro.md", "pkg/pilsencube/scene.py", "_config.yml"):
         assert "jupyter-book build" in _make("-W", source, "book"), f"a change to {source} would not rebuild"
+
+
+def test_pages_workflow_publishes_the_pdf_beside_the_html(workflow):
+    runs = [step.get("run", "") for step in _steps(workflow)]
+    assert any(re.search(r"(^|\s)make pdf(\s|$)", run) for run in runs), "no step runs `make pdf`"
+    assert "_build/html/pilsencube-book.pdf" in (ROOT / "Makefile").read_text()
+    assert "href=\"../pilsencube-book.pdf\"" in (ROOT / "book" / "intro.md").read_text()

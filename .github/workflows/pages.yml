@@ -32,6 +32,8 @@ jobs:
           node-version: "20"
       - name: Build the book
         run: make book
+      - name: Print the book to PDF, published beside the HTML (_build/html/pilsencube-book.pdf)
+        run: sudo apt-get install -y poppler-utils chromium-browser || true; make pdf
       - uses: actions/configure-pages@v5
       - uses: actions/upload-pages-artifact@v3
         with:

@@ -49,7 +49,8 @@ def test_time_range_over_centuries_is_refused_not_nat():
     (orbit.EXAMPLE_TLE[0], orbit.EXAMPLE_TLE[1][:60], "line2 must be 69 characters"),
     (orbit.EXAMPLE_TLE[0][:40], orbit.EXAMPLE_TLE[1], "line1 must be 69 characters"),
     (orbit.EXAMPLE_TLE[1], orbit.EXAMPLE_TLE[0], "line1 must start with '1 '"),
-    (orbit.EXAMPLE_TLE[0], with_checksum(orbit.EXAMPLE_TLE[1].replace("97.7877", "97.78x7")), r"columns 9-16 \(inclination\)"),
+    (orbit.EXAMPLE_TLE[0], with_checksum(orbit.EXAMPLE_TLE[1].replace("97.7877", "97.78x7")),
+     r"columns 9-16 \(inclination\)"),
     (orbit.EXAMPLE_TLE[0], with_checksum(orbit.EXAMPLE_TLE[1].replace("2 99999", "2 99998")), "different satellites"),
     (orbit.EXAMPLE_TLE[0], with_checksum(orbit.EXAMPLE_TLE[1].replace(" 97.7877", "197.7877")), "inclination must be"),
 ])
@@ -170,7 +171,8 @@ def test_rigid_body_motion_refuses_bad_tolerances(name, value):
     ({"inclination_deg": np.nan}, "inclination_deg must be one finite"), ({"raan_deg": np.nan}, "raan_deg"),
     ({"raan_deg": np.inf}, "raan_deg"), ({"latitude_argument_deg": np.nan}, "latitude_argument_deg"),
     ({"altitude_km": "six hundred"}, "altitude_km must be a real number"), ({"altitude_km": np.nan}, "altitude_km"),
-    ({"raan_deg": "north"}, "raan_deg must be a real"), ({"inclination_deg": [97.0, 98.0]}, "inclination_deg must be one"),
+    ({"raan_deg": "north"}, "raan_deg must be a real"),
+    ({"inclination_deg": [97.0, 98.0]}, "inclination_deg must be one"),
     ({"epoch": 0}, "t must be numpy.datetime64"),
 ])
 def test_circular_orbit_checks_every_element(kwargs, message):

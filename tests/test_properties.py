@@ -228,7 +228,8 @@ def test_full_attitude_and_triad_recover_any_rotation_from_exact_directions(trut
     sun_body, nadir_body = truth.inv().apply(sun) * k_sun, truth.inv().apply(nadir) * k_nadir
     for found in (orbit.full_attitude(sun_body, nadir_body, sun, nadir),
                   orbit.full_attitude(sun_body, nadir_body, sun, nadir, sun_sigma, nadir_sigma),
-                  orbit.triad(sun_body, nadir_body, sun, nadir), orbit.triad(sun_body, nadir_body, sun, nadir, "nadir")):
+                  orbit.triad(sun_body, nadir_body, sun, nadir),
+                  orbit.triad(sun_body, nadir_body, sun, nadir, "nadir")):
         assert np.linalg.norm(orbit.attitude_error_deg(found, truth)) < 1e-6
 
 

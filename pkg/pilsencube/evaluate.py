@@ -229,7 +229,8 @@ def crlb(scene, model="physical", electronics=None, albedo=None, earth_temperatu
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a pilsencube.Scene, got {type(scene).__name__}")
     if electronics is not None and not isinstance(electronics, Electronics):
-        raise ValueError(f"electronics must be None or a pilsencube.electronics.Electronics, got {type(electronics).__name__}")
+        raise ValueError("electronics must be None or a pilsencube.electronics.Electronics, got "
+                         f"{type(electronics).__name__}")
     known = {"albedo": albedo, "earth_temperature_K": earth_temperature_K}
     scene = Scene(sun=scene.sun, nadir=scene.nadir, altitude_km=scene.altitude_km,
                   **{name: getattr(scene, name) if value is None else value for name, value in known.items()})
@@ -309,7 +310,8 @@ def estimator_table(scene, electronics, methods=("thesis", "onboard", "vector", 
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a pilsencube.Scene, got {type(scene).__name__}")
     if electronics is not None and not isinstance(electronics, Electronics):
-        raise ValueError(f"electronics must be None or a pilsencube.electronics.Electronics, got {type(electronics).__name__}")
+        raise ValueError("electronics must be None or a pilsencube.electronics.Electronics, got "
+                         f"{type(electronics).__name__}")
     n = int(np.prod(scene.shape))
     if n == 0:
         raise ValueError("estimator_table needs at least one scene: scene is an empty batch")

@@ -365,9 +365,10 @@ class TLEOrbit:
                              f"at {np.count_nonzero(error)} of the times")
         if np.any(path_error):
             first = int(np.argmax(path_error != 0))
-            raise ValueError(f"SGP4 failed (error {int(path_error[first])}: "
-                             f"{_SGP4_ERRORS.get(int(path_error[first]), '')}) {abs(path[first] + 0.5 - julian_date_utc(self.epoch)):.1f} "
-                             "days from the epoch, before some of the times: the orbit does not reach them")
+            days = abs(path[first] + 0.5 - julian_date_utc(self.epoch))
+            code = int(path_error[first])
+            raise ValueError(f"SGP4 failed (error {code}: {_SGP4_ERRORS.get(code, '')}) "
+                             f"{days:.1f} days from the epoch, before some of the times: the orbit does not reach them")
         rotation = self.teme_to_gcrs(times.reshape(-1))
         r = np.einsum("nij,nj->ni", rotation, r_km) * 1e3
         v = np.einsum("nij,nj->ni", rotation, v_km_s) * 1e3
@@ -855,9 +856,12 @@ def _from_orthonormal(matrices):
     trace = np.trace(m, axis1=-2, axis2=-1)
     # The four candidate quaternions (x, y, z, w), each accurate where its own component is largest.
     candidates = np.stack([
-        np.stack([1 + 2 * m[:, 0, 0] - trace, m[:, 1, 0] + m[:, 0, 1], m[:, 2, 0] + m[:, 0, 2], m[:, 2, 1] - m[:, 1, 2]], -1),
-        np.stack([m[:, 1, 0] + m[:, 0, 1], 1 + 2 * m[:, 1, 1] - trace, m[:, 2, 1] + m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0]], -1),
-        np.stack([m[:, 2, 0] + m[:, 0, 2], m[:, 2, 1] + m[:, 1, 2], 1 + 2 * m[:, 2, 2] - trace, m[:, 1, 0] - m[:, 0, 1]], -1),
+        np.stack([1 + 2 * m[:, 0, 0] - trace, m[:, 1, 0] + m[:, 0, 1], m[:, 2, 0] + m[:, 0, 2],
+                  m[:, 2, 1] - m[:, 1, 2]], -1),
+        np.stack([m[:, 1, 0] + m[:, 0, 1], 1 + 2 * m[:, 1, 1] - trace, m[:, 2, 1] + m[:, 1, 2],
+                  m[:, 0, 2] - m[:, 2, 0]], -1),
+        np.stack([m[:, 2, 0] + m[:, 0, 2], m[:, 2, 1] + m[:, 1, 2], 1 + 2 * m[:, 2, 2] - trace,
+                  m[:, 1, 0] - m[:, 0, 1]], -1),
         np.stack([m[:, 2, 1] - m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0], m[:, 1, 0] - m[:, 0, 1], 1 + trace], -1),
     ], axis=1)
     best = np.argmax(np.stack([m[:, 0, 0], m[:, 1, 1], m[:, 2, 2], trace], -1), axis=-1)
@@ -909,8 +913,8 @@ def inertial_pointing(rotation, t):
         :func:`full_attitude` returns for undetermined scenes).
     """
     if not isinstance(rotation, Rotation) or not rotation.single:
-        raise ValueError("rotation must be one scipy Rotation, got "
-                         + (f"{len(rotation)} rotations" if isinstance(rotation, Rotation) else type(rotation).__name__))
+        got = f"{len(rotation)} rotations" if isinstance(rotation, Rotation) else type(rotation).__name__
+        raise ValueError(f"rotation must be one scipy Rotation, got {got}")
     quat = rotation.as_quat()
     if not np.all(np.isfinite(quat)):
         raise ValueError("rotation is undetermined (a NaN quaternion): a cube cannot be held there")
@@ -961,7 +965,8 @@ def body_scenes(orbit, attitude, t, albedo=EARTH_ALBEDO, earth_temperature_K=EAR
     undetermined = ~np.all(np.isfinite(rotation.as_quat()), axis=-1)
     if np.any(undetermined):
         raise ValueError(f"attitude is undetermined (NaN quaternions) at {np.count_nonzero(undetermined)} of "
-                         f"{np.size(undetermined)} rotations (full_attitude's answer where the Sun or nadir is unknown)")
+                         f"{np.size(undetermined)} rotations (full_attitude's answer where the Sun or nadir is "
+                         "unknown)")
     if times.size == 0:
         return Scene(sun=np.zeros((0, 3)), nadir=np.zeros((0, 3)), altitude_km=np.zeros(0), albedo=albedo,
                      earth_temperature_K=earth_temperature_K)

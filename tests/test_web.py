@@ -431,6 +431,11 @@ def test_barred_faces_are_marked(page):
                   "{sun_az_deg: 0, sun_el_deg: 0, yaw_deg: 0, pitch_deg: 0, roll_deg: 0, altitude_km: 600})")
     first = root.locator(".pc-matrix").first.locator("td").first
     assert first.inner_text() == "31 (barred)" and "Earth" in first.get_attribute("title")
+    # Chapter 4's start: the Sun on face 1's normal, face 2 coded from albedo alone (the 27.5 deg on board)
+    page.evaluate("document.querySelectorAll('[data-pilsencube-explorer]')[1].explorer.set("
+                  "{sun_az_deg: 30, sun_el_deg: 20, yaw_deg: 30, pitch_deg: -20, roll_deg: 10, altitude_km: 600})")
+    assert "lit by albedo only: face 2." in root.locator(".pc-why").inner_text()
+    assert "el 0.0°" in root.locator(".pc-onboard").inner_text()  # not "-0.0"
 
 
 def test_no_blank_under_the_sliders(page):

@@ -170,8 +170,7 @@ class CubeExplorer:
                                                 ("Earth", s.nadir, e.earth_az, e.earth_el, e.earth_vector)):
             taz, tel = vector_to_azel(true_vec)
             err = float(angle_between_deg(est_vec, true_vec))
-            fmt = (lambda x: "  —  " if not np.isfinite(x) else f"{float(x):5.1f}")
-            lines.append(f"{body:5s} {fmt(taz)},{fmt(tel)} {fmt(az)},{fmt(el)} {fmt(err)}°")
+            lines.append(f"{body:5s} {_column(taz)},{_column(tel)} {_column(az)},{_column(el)} {_column(err)}°")
         if bool(s.eclipsed):
             lines.append("(Sun in eclipse)")
         return "\n".join(lines)
@@ -202,6 +201,11 @@ class CubeExplorer:
             clear_output(wait=True)
             display(self.figure)
 
+
+
+def _column(deg):
+    """An angle for the figure's estimate table: 5 characters, "—" where undetermined."""
+    return "  —  " if not np.isfinite(deg) else f"{float(deg):5.1f}"
 
 
 def explorer_experiment(explorer, **values):

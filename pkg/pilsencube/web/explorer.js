@@ -417,7 +417,8 @@ function el(tag, attrs = {}, parent = null, ns = null) {
 // DOM writes only where something changed: most of a change leaves most of the page as it was.
 function setText(node, text) { if (node.__text !== text) { node.textContent = text; node.__text = text; } }
 function setAttr(node, name, value) { const key = "__" + name; if (node[key] !== value) { node.setAttribute(name, value); node[key] = value; } }
-const fmt = (x, digits = 1) => (x === null || !Number.isFinite(x) ? "—" : x.toFixed(digits));
+const fmt = (x, digits = 1) => (x === null || !Number.isFinite(x) ? "—"
+  : (Math.abs(x) < 0.5 * 10 ** -digits ? 0 : x).toFixed(digits));  // no "-0.0"
 // Corners of each face (cube of side 1), in order round the face: n/2 +- a/2 +- b/2, a and b along the face.
 function faceCorners(n) {
   const k = n.findIndex((x) => x !== 0), a = [0, 0, 0], b = [0, 0, 0];
@@ -559,11 +560,13 @@ export function mount(root, dataText, initial = {}, options = {}) {
       const lit = [0, 1, 2, 3, 4, 5].filter((f) => dot(d.face_normals[f], r.sun_body) > 1e-9);
       const barred = lit.filter((f) => r.readings.tps_C[f] > d.tvis_earth_C);
       const faces = (list) => (list.length > 1 ? "faces " : "face ") + list.map((f) => f + 1).join(", ");
-      setText(why, r.eclipsed ? "The Sun is behind the Earth: no face can see it."
+      const albedoOnly = [0, 1, 2, 3, 4, 5].filter((f) => r.codes.EPDsun[f] < 19 && !lit.includes(f));
+      setText(why, (r.eclipsed ? "The Sun is behind the Earth: no face can see it."
         : barred.length === lit.length ? `The Sun lights ${faces(lit)}, and none is left for it: a face whose `
           + `thermopile reads above ${tvis}\u00a0°C is taken for the Earth and barred from the Sun.`
         : barred.length ? `Barred from the Sun (thermopile above ${tvis}\u00a0°C, taken for the Earth): ${faces(barred)}.`
-        : "No face the Sun lights is barred.");
+        : "No face the Sun lights is barred.")
+        + (albedoOnly.length ? ` Coded as sunlight, but lit by albedo only: ${faces(albedoOnly)}.` : ""));
     }
     setText(estCells.Sun[0], `${fmt(st.truth.sun_az)}, ${fmt(st.truth.sun_el)}`);
     setText(estCells.Sun[1], `${fmt(st.estimate.sun_az)}, ${fmt(st.estimate.sun_el)}`);

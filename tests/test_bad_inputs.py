@@ -461,3 +461,17 @@ def test_seconds_since_over_more_than_292_years_does_not_wrap():
     assert orbit.seconds_since(first, last) == pytest.approx(-exact, abs=1e-5)
     t = orbit.time_range(np.datetime64("2026-01-01"), 600.0, 7.0)
     np.testing.assert_array_equal(orbit.seconds_since(t, t[0]), np.arange(0.0, 600.0, 7.0))
+
+
+@pytest.mark.parametrize("altitude", [1e9, 2e6, -5.0, 0.0, np.inf])
+def test_eclipse_fraction_refuses_altitudes_no_orbit_has(altitude):
+    for method in ("analytic", "sampled"):
+        with pytest.raises(ValueError, match=r"altitude_km must be within \(0, 1e6\] km"):
+            orbit.eclipse_fraction(altitude, 10.0, method=method)
+    assert 0 < orbit.eclipse_fraction(1e6, 0.0) < 0.01  # the largest an orbit may have: still answered
+
+
+@pytest.mark.parametrize("samples", [0, -5, 1, 99, 2.5, "many", True, 1e8])
+def test_eclipse_fraction_refuses_sample_counts_that_cannot_sample_an_orbit(samples):
+    with pytest.raises(ValueError, match="samples must be"):
+        orbit.eclipse_fraction(600.0, 10.0, method="sampled", samples=samples)

@@ -107,7 +107,8 @@ def test_credibility_report_on_a_face_that_sees_the_earth():
 @pytest.mark.parametrize("method", ["thesis", "vector"])
 def test_estimates_are_batched(method, rng):
     shape = (4, 5)
-    scene = pc.Scene(sun=random_unit_vectors(rng, 20).reshape(shape + (3,)), nadir=random_unit_vectors(rng, 20).reshape(shape + (3,)))
+    scene = pc.Scene(sun=random_unit_vectors(rng, 20).reshape(shape + (3,)),
+                     nadir=random_unit_vectors(rng, 20).reshape(shape + (3,)))
     e = pc.estimate(pc.simulate(scene, model="thesis"), method=method, model="thesis")
     assert e.sun_az.shape == e.earth_el.shape == shape
 
@@ -181,7 +182,8 @@ def test_vector_method_is_told_the_altitude(altitude_km, rng):
     for told in (600.0, altitude_km):
         r = pc.simulate(pc.Scene(sun=nadir, nadir=nadir, altitude_km=altitude_km))
         err[told] = angular_error_deg(pc.estimate(r, method="vector", altitude_km=told).earth_vector, nadir)
-    at_600 = angular_error_deg(pc.estimate(pc.simulate(pc.Scene(sun=nadir, nadir=nadir)), method="vector").earth_vector, nadir)
+    at_600 = angular_error_deg(pc.estimate(pc.simulate(pc.Scene(sun=nadir, nadir=nadir)), method="vector").earth_vector,
+                               nadir)
     assert np.median(err[altitude_km]) <= 1.5 * np.median(at_600) and err[altitude_km].max() < 0.1
     assert np.median(err[600.0]) > np.median(err[altitude_km])
 
@@ -214,7 +216,8 @@ def test_the_default_model_follows_the_readings(rng):
     r = pc.simulate(scene)
     telemetry = pc.Readings(epd_A=r.epd_A, bpw_A=r.bpw_A, tps_C=r.tps_C)
     assert telemetry.model is None
-    np.testing.assert_array_equal(pc.estimate(telemetry, "thesis").earth_az, pc.estimate(r, "thesis", "published").earth_az)
+    np.testing.assert_array_equal(pc.estimate(telemetry, "thesis").earth_az,
+                                  pc.estimate(r, "thesis", "published").earth_az)
     np.testing.assert_array_equal(pc.estimate(telemetry, "vector").earth_az, pc.estimate(r, "vector").earth_az)
     # Simulated, then estimated with both defaults: the physical model's tables, not the thesis's.
     lit = ~scene.eclipsed
@@ -307,7 +310,8 @@ def test_vector_method_stops_each_scene_once_its_sun_settles(rng, monkeypatch):
     r = pc.simulate(scene)
     rows = []
     original = vector.albedo_A
-    monkeypatch.setattr(vector, "albedo_A", lambda known, *a, **k: (rows.append(known.shape[0]), original(known, *a, **k))[1])
+    monkeypatch.setattr(vector, "albedo_A",
+                        lambda known, *a, **k: (rows.append(known.shape[0]), original(known, *a, **k))[1])
     settled = pc.estimate(r, method="vector")
     stopped_early, rows[:] = sum(rows), []
     monkeypatch.setattr(vector, "TOLERANCE_RAD", 0.0)

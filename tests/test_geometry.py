@@ -4,7 +4,8 @@ import pytest
 import pilsencube as pc
 from scipy.spatial.transform import Rotation
 
-from pilsencube.geometry import NADIR_REF, as_unit_vectors, body_vectors, cube_rotations, face_permutation, incidence_cosines
+from pilsencube.geometry import (NADIR_REF, as_unit_vectors, body_vectors, cube_rotations, face_permutation,
+                                 incidence_cosines)
 from conftest import random_unit_vectors
 
 
@@ -69,7 +70,8 @@ def test_bad_vectors_raise(bad):
 
 def test_not_a_cube_symmetry_raises():
     with pytest.raises(ValueError, match="rotation"):
-        face_permutation(np.diag([1.0, 1.0, -1.0]) @ np.array([[np.cos(0.3), -np.sin(0.3), 0], [np.sin(0.3), np.cos(0.3), 0], [0, 0, 1]]))
+        face_permutation(np.diag([1.0, 1.0, -1.0])
+                         @ np.array([[np.cos(0.3), -np.sin(0.3), 0], [np.sin(0.3), np.cos(0.3), 0], [0, 0, 1]]))
 
 
 def test_body_vectors_follow_the_zyx_attitude(rng):
@@ -82,7 +84,8 @@ def test_body_vectors_follow_the_zyx_attitude(rng):
     np.testing.assert_allclose(rotation.apply(sun), pc.azel_to_vector(angles[0], angles[1]), atol=1e-12)
     one_sun, one_nadir, one = body_vectors(*(a[7] for a in angles))
     np.testing.assert_allclose(one_sun, sun[7], atol=1e-15)
-    np.testing.assert_allclose(one.as_matrix(), Rotation.from_euler("ZYX", [a[7] for a in angles[2:]], degrees=True).as_matrix())
+    np.testing.assert_allclose(one.as_matrix(),
+                               Rotation.from_euler("ZYX", [a[7] for a in angles[2:]], degrees=True).as_matrix())
     # Yaw alone turns about Z_ref: a Sun on the horizon at azimuth 0 is seen at azimuth -yaw.
     s, _, _ = body_vectors(0.0, 0.0, 30.0, 0.0, 0.0)
     assert pc.vector_to_azel(s)[0] == pytest.approx(330.0)
@@ -92,7 +95,8 @@ def test_body_vectors_follow_the_zyx_attitude(rng):
         body_vectors(0.0, 0.0, np.nan, 0.0, 0.0)
 
 
-@pytest.mark.parametrize("v", [[3e-162, 0, 0], [1e200, 0, 0], [1e154, 1e154, 0], [-1.7e308, 1e-300, 5e-324], [5e-324, 0, 0]])
+@pytest.mark.parametrize("v", [[3e-162, 0, 0], [1e200, 0, 0], [1e154, 1e154, 0], [-1.7e308, 1e-300, 5e-324],
+                               [5e-324, 0, 0]])
 def test_unit_vectors_of_extreme_lengths(v):
     u = as_unit_vectors(v)
     assert np.linalg.norm(u) == pytest.approx(1.0, abs=1e-15)
@@ -108,7 +112,8 @@ def test_extreme_vectors_keep_their_direction():
 def test_azimuth_stays_below_360():
     az, _ = pc.vector_to_azel([1, -1e-17, 0])
     assert az == 0.0
-    ex = body_vectors(*np.meshgrid(np.arange(0.0, 360.0, 10.0), [0.0, 30.0], np.arange(-180.0, 180.0, 15.0), [0.0, 45.0], 0.0))[0]
+    ex = body_vectors(*np.meshgrid(np.arange(0.0, 360.0, 10.0), [0.0, 30.0], np.arange(-180.0, 180.0, 15.0),
+                                   [0.0, 45.0], 0.0))[0]
     az, _ = pc.vector_to_azel(ex)
     assert np.all((az >= 0) & (az < 360))
 

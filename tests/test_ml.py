@@ -41,7 +41,8 @@ def test_noisy_readings_reach_the_bound_and_fit_the_nuisances(noisy):
     assert np.mean(np.isnan(sun_err)) < 0.05 and np.mean(np.isnan(earth_err)) < 0.10
     # The reported 1-sigma bounds the error without being vacuous (for Gaussian errors 86 % of 2-D errors
     # fall within 2 sigma; quantisation taken as Gaussian noise makes sigma a little conservative).
-    ratio = (evaluate.angular_error_deg(e.earth_vector, scene.nadir) / e.earth_sigma_deg)[np.isfinite(e.earth_sigma_deg)]
+    ratio = (evaluate.angular_error_deg(e.earth_vector, scene.nadir)
+             / e.earth_sigma_deg)[np.isfinite(e.earth_sigma_deg)]
     assert np.mean(ratio < 2) > 0.85 and np.median(ratio) > 0.3
     fitted = np.isfinite(e.albedo) & ~scene.eclipsed
     assert np.median(np.abs(e.albedo[fitted] - scene.albedo[fitted])) < 0.01

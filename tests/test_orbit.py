@@ -193,7 +193,8 @@ def test_sunlit_fraction_umbra_penumbra_daylight():
 # ---------------------------------------------------------------------------------- rigid body
 def test_rigid_body_invariants_over_a_day_to_1e_9():
     t = orbit.time_range(EPOCH, 86400 + 1, 600.0)
-    motion = orbit.rigid_body_motion(t, [0.05, -0.08, 0.1], initial=Rotation.from_euler("xyz", [10, 20, 30], degrees=True),
+    motion = orbit.rigid_body_motion(t, [0.05, -0.08, 0.1],
+                                     initial=Rotation.from_euler("xyz", [10, 20, 30], degrees=True),
                                      inertia_kg_m2=[1.9e-3, 1.6e-3, 1.3e-3])
     energy, momentum = motion.energy_J, motion.angular_momentum_N_m_s
     assert np.max(np.abs(energy / energy[0] - 1)) < 1e-9
@@ -226,7 +227,8 @@ def test_pointing_modes():
     t = orbit.time_range(EPOCH, o.period_s, 60.0)
     r, v = o.state(t)
     nadir = orbit.nadir_pointing(o, t)
-    np.testing.assert_allclose(nadir.apply(np.tile([0, 0, -1.0], (len(t), 1))), -r / np.linalg.norm(r, axis=-1)[:, None],
+    np.testing.assert_allclose(nadir.apply(np.tile([0, 0, -1.0], (len(t), 1))),
+                               -r / np.linalg.norm(r, axis=-1)[:, None],
                                atol=1e-12)
     np.testing.assert_allclose(nadir.apply(np.tile([1.0, 0, 0], (len(t), 1))), v / np.linalg.norm(v, axis=-1)[:, None],
                                atol=1e-12)
@@ -246,7 +248,8 @@ def test_body_scenes_equals_a_hand_built_scene():
     k = 7
     r, _ = o.state(t[k])
     sun = orbit.sun_position_eci_m(t[k]) - r
-    hand = pc.Scene(sun=attitude.inv().apply(sun / np.linalg.norm(sun)), nadir=attitude.inv().apply(-r / np.linalg.norm(r)),
+    hand = pc.Scene(sun=attitude.inv().apply(sun / np.linalg.norm(sun)),
+                    nadir=attitude.inv().apply(-r / np.linalg.norm(r)),
                     altitude_km=(np.linalg.norm(r) - EARTH_RADIUS_M) / 1e3)
     assert scenes.shape == (len(t),)
     np.testing.assert_allclose(scenes.sun[k], hand.sun, atol=1e-12)

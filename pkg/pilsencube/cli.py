@@ -38,7 +38,8 @@ def _parse_vector(text):
     codes = [(value >> (5 * (5 - face))) & 31 for face in range(6)]
     bad = [(face + 1, c) for face, c in enumerate(codes) if 20 <= c <= 30]
     if bad:
-        raise CliError(f"{text!r}: " + ", ".join(f"face {f} has code {c} (valid: 0-19, or 31 for not used)" for f, c in bad))
+        raise CliError(f"{text!r}: "
+                       + ", ".join(f"face {f} has code {c} (valid: 0-19, or 31 for not used)" for f, c in bad))
     return value, codes
 
 

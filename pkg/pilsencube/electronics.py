@@ -122,7 +122,8 @@ class Photodiode:
 
     def open_circuit_voltage_V(self, photocurrent_A, temperature_K=ROOM_K):
         """n V_T ln(1 + I / I_s)."""
-        return self.ideality * thermal_voltage_V(temperature_K) * np.log1p(np.asarray(photocurrent_A) / self.saturation_current_A)
+        return (self.ideality * thermal_voltage_V(temperature_K)
+                * np.log1p(np.asarray(photocurrent_A) / self.saturation_current_A))
 
 
 def _bpw_diode():
@@ -251,15 +252,17 @@ class Electronics:
             "amplifier_voltage": pre.voltage_noise_V_rtHz * np.sqrt(enbw),
             "amplifier_current": pre.current_noise_A_rtHz * r_eff * np.sqrt(enbw),
             "thermal": np.sqrt(4 * BOLTZMANN_J_K * t * r_eff * enbw),
-            "shot": np.sqrt(2 * ELEMENTARY_CHARGE_C * np.abs(current) * enbw) * r_eff if key != "tps" else 0.0 * current,
+            "shot": (np.sqrt(2 * ELEMENTARY_CHARGE_C * np.abs(current) * enbw) * r_eff if key != "tps"
+                     else 0.0 * current),
             # The NEP is an optical power: through the responsivity it is a current, across R_eff a voltage.
             # The thermopile's 40 nV/rtHz is the Johnson noise of R_TP, counted once, as "thermal".
-            "detector": (channel.detector.datasheet["nep_W_rtHz"] * np.sqrt(enbw) * channel.detector.datasheet["peak_A_W"]
-                         * r_eff if key != "tps" else 0.0),
+            "detector": (channel.detector.datasheet["nep_W_rtHz"] * np.sqrt(enbw)
+                         * channel.detector.datasheet["peak_A_W"] * r_eff if key != "tps" else 0.0),
             "adc_quantization": adc.quantization_rms_V / pre.gain,
         }
         analog2 = sum(np.asarray(terms[name]) ** 2 for name in NOISE_TERMS if name != "adc_quantization")
-        terms = {k: (np.broadcast_to(v, current.shape).astype(float) if current.ndim else float(v)) for k, v in terms.items()}
+        terms = {k: (np.broadcast_to(v, current.shape).astype(float) if current.ndim else float(v))
+                 for k, v in terms.items()}
         terms["analog"] = np.sqrt(analog2) + 0 * current
         # Dither: Gaussian, LSB/2 rms at the ADC input (see digitise), referred to the preamp's input.
         terms["dither"] = (adc.lsb_V / 2 / pre.gain if dither else 0.0) + 0 * current
@@ -283,7 +286,8 @@ class Electronics:
         A dark photodiode (no current) is the exception: it always converts the same offset, so its
         reading is that offset's expected code, quantisation included.
         """
-        epd, bpw, tps = self.mean_readback(readings.epd_A, readings.bpw_A, det.tps_output_for_temperature_V(readings.tps_C))
+        epd, bpw, tps = self.mean_readback(readings.epd_A, readings.bpw_A,
+                                           det.tps_output_for_temperature_V(readings.tps_C))
         return Readings(epd_A=epd, bpw_A=bpw, tps_C=self._readback("tps", tps), model=readings.model)
 
     def mean_readback(self, epd_A, bpw_A, tps_V):
@@ -334,7 +338,8 @@ class Electronics:
                 sigma_v = self.noise_terms("tps", 0.0 * value)["total"]
                 v_in = det.tps_output_for_temperature_V(value)
                 step = 1e-3 * np.maximum(sigma_v, 1e-9)
-                out[field_name] = sigma_v * np.abs(self._readback(key, v_in + step) - self._readback(key, v_in - step)) / (2 * step)
+                spread = np.abs(self._readback(key, v_in + step) - self._readback(key, v_in - step))
+                out[field_name] = sigma_v * spread / (2 * step)
             else:
                 out[field_name] = self.noise_terms(key, value)["total"] / channel.load_ohm
         return Readings(**out, model=readings.model)
@@ -374,7 +379,8 @@ class Electronics:
 THESIS_ELECTRONICS = Electronics(
     epd=Channel(det.EPD365, Preamp.non_inverting(td.R1_PHOTODIODE_OHM), "photovoltaic", td.R_IN_EPD_OHM, _epd_diode()),
     bpw=Channel(det.BPW21, Preamp.non_inverting(td.R1_PHOTODIODE_OHM), "photovoltaic", td.R_IN_BPW_OHM, _bpw_diode()),
-    tps=Channel(det.TPS230, Preamp.non_inverting(td.R1_TPS_OHM, bias_current_A=td.AMP_CURRENT_TPS_A), "thermopile", 110e3),
+    tps=Channel(det.TPS230, Preamp.non_inverting(td.R1_TPS_OHM, bias_current_A=td.AMP_CURRENT_TPS_A), "thermopile",
+                110e3),
 )
 """The thesis's circuit (figs. 4.1-4.3): R_in 100 kOhm / 2.2 kOhm, G = 4.3 (photodiodes) and 403 (TPS)."""
 
@@ -411,8 +417,9 @@ def proposed_electronics(max_current_A, tps_range_V, bandwidth_hz=1e3, headroom=
         channels[key] = Channel(d, Preamp(gain=1.0, bandwidth_hz=bandwidth_hz, offset_V=margin), "transimpedance",
                                 span / max_current_A[key], diode)
     gain = span / (high - low)
-    channels["tps"] = Channel(det.TPS230, Preamp(gain=gain, bandwidth_hz=bandwidth_hz, bias_current_A=td.AMP_CURRENT_TPS_A,
-                                                 offset_V=margin - gain * low), "thermopile", 110e3)
+    channels["tps"] = Channel(det.TPS230, Preamp(gain=gain, bandwidth_hz=bandwidth_hz,
+                                                 bias_current_A=td.AMP_CURRENT_TPS_A, offset_V=margin - gain * low),
+                              "thermopile", 110e3)
     return Electronics(**channels, adc=adc)
 
 

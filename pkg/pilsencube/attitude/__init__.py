@@ -1,7 +1,7 @@
 """Attitude from the 18 readings: the thesis's algorithm, a vector estimator and least squares.
 
-``estimate(readings, method=...)`` returns an :class:`~pilsencube.attitude.common.Estimate`: azimuth and elevation of the Sun and
-of the Earth (nadir) in the body frame, degrees, NaN where undetermined.
+``estimate(readings, method=...)`` returns an :class:`~pilsencube.attitude.common.Estimate`: azimuth and
+elevation of the Sun and of the Earth (nadir) in the body frame, degrees, NaN where undetermined.
 """
 import dataclasses
 

@@ -69,7 +69,8 @@ def _levenberg_marquardt(params, readings, model, assumed, scales, iterations):
     eye = np.eye(4)
     offsets = STEP_RAD * eye.reshape((4,) + (1,) * (params.ndim - 1) + (4,))
     for _ in range(iterations):
-        res = _residuals(_predict(np.concatenate([params[None], params[None] + offsets]), model, assumed), readings, scales)
+        res = _residuals(_predict(np.concatenate([params[None], params[None] + offsets]), model, assumed), readings,
+                         scales)
         jac = np.moveaxis((res[1:] - res[0]) / STEP_RAD, 0, -1)  # (..., 18, 4)
         jtj = np.swapaxes(jac, -1, -2) @ jac
         grad = np.swapaxes(jac, -1, -2) @ res[0][..., None]

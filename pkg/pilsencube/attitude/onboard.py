@@ -54,7 +54,7 @@ def onboard_estimate(readings, model="physical", altitude_km=DEFAULT_ALTITUDE_KM
                      earth_temperature_K=EARTH_TEMPERATURE_K):
     """See :func:`pilsencube.estimate` (method="onboard"); the assumed values are scalars here."""
     assumed = {"altitude_km": altitude_km, "albedo": albedo, "earth_temperature_K": earth_temperature_K}
-    threshold = earth_threshold_C(model, **assumed) if model != "published" else earth_threshold_C("physical", **assumed)
+    threshold = earth_threshold_C(model if model != "published" else "physical", **assumed)
     codes, kind, error_deg = thesis_codes(readings, quantizers_for(model, **assumed), threshold)
     per = {"sun_epd": _decode(codes["EPDsun"]), "sun_bpw": _decode(codes["BPWsun"]),
            "earth_epd": _decode(codes["EPDalbedo"]), "earth_bpw": _decode(codes["BPWalbedo"]),

@@ -97,6 +97,7 @@ def thesis_estimate(readings, model="published", altitude_km=DEFAULT_ALTITUDE_KM
     }
     sun = combine([per["sun_epd"], per["sun_bpw"]])
     blind = tps_without_contrast(readings.tps_C)  # the face split would be the tie rule's, not the Earth's
-    earth = [np.where(blind, np.nan, angle) for angle in combine([per["earth_epd"], per["earth_bpw"], per["earth_tps"]])]
+    earth = [np.where(blind, np.nan, angle)
+             for angle in combine([per["earth_epd"], per["earth_bpw"], per["earth_tps"]])]
     return Estimate(sun_az=sun[0], sun_el=sun[1], earth_az=earth[0], earth_el=earth[1], per_detector=per,
                     codes=codes, sun_error_kind=kind, sun_error_deg=error_deg, method="thesis")

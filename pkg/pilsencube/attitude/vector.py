@@ -130,4 +130,5 @@ def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, a
     per = {name: _azel(d.reshape(shape + (3,))) for name, d in per.items()}
     sun_az, sun_el = combine([per["sun_epd"], per["sun_bpw"]])
     earth_az, earth_el = per["earth_tps"]
-    return Estimate(sun_az=sun_az, sun_el=sun_el, earth_az=earth_az, earth_el=earth_el, per_detector=per, method="vector")
+    return Estimate(sun_az=sun_az, sun_el=sun_el, earth_az=earth_az, earth_el=earth_el, per_detector=per,
+                    method="vector")

@@ -49,9 +49,11 @@ _UNIX_EPOCH = np.datetime64("1970-01-01T00:00:00", "ns")
 
 
 # --------------------------------------------------------------------------------------------- time
-#: The times the package can hold (``datetime64[ns]`` covers 1677-09-21 to 2262-04-11), UTC; outside them
-#: numpy's cast wraps silently (the year 3000 would become 1830).
-FIRST_TIME, LAST_TIME = np.datetime64("1678-01-01T00:00:00", "s"), np.datetime64("2262-01-01T00:00:00", "s")
+#: The earliest time the package holds, UTC: ``datetime64[ns]`` covers 1677-09-21 to 2262-04-11, and outside
+#: that numpy's cast wraps silently (the year 3000 would become 1830).
+FIRST_TIME = np.datetime64("1678-01-01T00:00:00", "s")
+#: The latest time the package holds, UTC (see :data:`FIRST_TIME`).
+LAST_TIME = np.datetime64("2262-01-01T00:00:00", "s")
 #: The most times :func:`time_range` makes (a year every 3 s): more is almost always a step in the wrong unit.
 MAX_TIMES = 10**7
 

@@ -71,7 +71,7 @@ class CubeExplorer:
             self.controls[name].value = value
         self._interactive = "widget" in plt.get_backend().lower() or "ipympl" in plt.get_backend().lower()
         with plt.ioff():
-            self.figure = plt.figure(figsize=(12, 6.6), dpi=80)
+            self.figure = plt.figure(figsize=(10.5, 6.2), dpi=80)
         self._build_figure()
         self.output = w.Output()
         self.text = w.HTML()
@@ -105,7 +105,7 @@ class CubeExplorer:
     # ------------------------------------------------------------------ drawing
     def _build_figure(self):
         fig = self.figure
-        grid = fig.add_gridspec(3, 3, width_ratios=[1.25, 1, 0.95], hspace=0.55, wspace=0.3, left=0.0, right=0.99,
+        grid = fig.add_gridspec(3, 3, width_ratios=[1.15, 1, 1.1], hspace=0.55, wspace=0.3, left=0.0, right=0.99,
                                 top=0.95, bottom=0.09)
         self.ax_cube = fig.add_subplot(grid[:, 0], projection="3d")
         plotting.draw_cube(self.ax_cube, title="cube (body frame)", view=(20, -40))
@@ -165,7 +165,7 @@ class CubeExplorer:
             lines.append(f"{name:10s} " + " ".join(f"{int(c):2d}" for c in codes))
             lines.append(f"{'':10s} 0x{int(pack(codes)):08X}")
         e, s = self.estimate, self.scene
-        lines += ["", f"estimator: {self.values()['method']}", "(az, el)  true         estimated   error"]
+        lines += ["", f"estimator: {self.values()['method']}", "az, el  true         estimated   error"]
         for body, true_vec, az, el, est_vec in (("Sun", s.sun, e.sun_az, e.sun_el, e.sun_vector),
                                                 ("Earth", s.nadir, e.earth_az, e.earth_el, e.earth_vector)):
             taz, tel = vector_to_azel(true_vec)

@@ -126,7 +126,7 @@ class CubeExplorer:
             ax.set_ylabel(label)
             ax.set_xticks(range(1, 7))
         self.ax_bars[-1].set_xlabel("face")
-        self.code_text = self.ax_codes.text(0, 1, "", family="monospace", fontsize=8.5, va="top", transform=self.ax_codes.transAxes)
+        self.code_text = self.ax_codes.text(0, 1, "", family="monospace", fontsize=9.5, va="top", transform=self.ax_codes.transAxes)
 
     def draw(self):
         r, s = self.readings, self.scene

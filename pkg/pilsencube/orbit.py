@@ -592,7 +592,7 @@ def sunlit_fraction(position_m, sun_position_m, shadow="conical"):
     Returns
     -------
     ndarray, shape (...)
-        NaN for a position inside the Earth (|r| < 6371 km: no model holds there, and a position in km
+        NaN for a position inside the Earth (a radius ``|r|`` below 6371 km: no model holds there, and a position in km
         instead of m lands there), in both models.
 
     References

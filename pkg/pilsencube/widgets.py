@@ -71,7 +71,7 @@ class CubeExplorer:
             self.controls[name].value = value
         self._interactive = "widget" in plt.get_backend().lower() or "ipympl" in plt.get_backend().lower()
         with plt.ioff():
-            self.figure = plt.figure(figsize=(10.5, 6.2), dpi=80)
+            self.figure = plt.figure(figsize=(plotting.BOOK_WIDTH_IN, 6.4), dpi=80)  # the book's column
         self._build_figure()
         self.output = w.Output()
         self.text = w.HTML()
@@ -105,28 +105,35 @@ class CubeExplorer:
     # ------------------------------------------------------------------ drawing
     def _build_figure(self):
         fig = self.figure
-        grid = fig.add_gridspec(3, 3, width_ratios=[1.15, 1, 1.1], hspace=0.55, wspace=0.3, left=0.0, right=0.99,
-                                top=0.95, bottom=0.09)
-        self.ax_cube = fig.add_subplot(grid[:, 0], projection="3d")
+        # The cube and the codes above, the three detectors' bars below: fits the book's column at full size.
+        grid = fig.add_gridspec(2, 1, height_ratios=[1.45, 1], hspace=0.12, left=0.09, right=0.99, top=1.0,
+                                bottom=0.08)
+        top = grid[0].subgridspec(1, 2, width_ratios=[1, 1.1], wspace=0.0)
+        bottom = grid[1].subgridspec(1, 3, wspace=0.55)
+        self.ax_cube = fig.add_subplot(top[0], projection="3d")
         plotting.draw_cube(self.ax_cube, title="cube (body frame)", view=(20, -40))
-        self.ax_cube.set_xlabel("X", labelpad=-2)
-        self.ax_cube.set_ylabel("Y", labelpad=-2)
-        self.ax_cube.set_zlabel("")  # beside the bar charts it ran into their labels
+        self.ax_cube.set_xlabel("X", labelpad=2)
+        self.ax_cube.set_ylabel("Y", labelpad=2)
+        self.ax_cube.set_zlabel("")  # Z's ticks and label would run into the codes beside it
+        for axis in (self.ax_cube.xaxis, self.ax_cube.yaxis, self.ax_cube.zaxis):
+            axis.set_ticks([-1, 0, 1])
+        self.ax_cube.set_zticklabels([])
         self.cube_faces = self.ax_cube.collections[0]
         self.sun_line, = self.ax_cube.plot([0, 0], [0, 0], [0, 0], color="orange", lw=2.5, label="Sun")
         self.nadir_line, = self.ax_cube.plot([0, 0], [0, 0], [0, 0], color="tab:blue", lw=2.5, label="nadir")
         self.earth_ring, = self.ax_cube.plot([0], [0], [0], color="tab:blue", lw=1, alpha=0.6, label="Earth's edge")
-        self.ax_cube.legend(loc="upper left", bbox_to_anchor=(0.0, 1.0), fontsize="small")
-        self.ax_bars = [fig.add_subplot(grid[i, 1]) for i in range(3)]
-        self.ax_codes = fig.add_subplot(grid[:, 2])
+        self.ax_cube.legend(loc="upper left", bbox_to_anchor=(-0.12, 1.0), fontsize="x-small")
+        self.ax_bars = [fig.add_subplot(bottom[i]) for i in range(3)]
+        self.ax_codes = fig.add_subplot(top[1])
         self.ax_codes.axis("off")
         self.bars = []
         for ax, (label, color) in zip(self.ax_bars, (("EPD (µA)", "tab:purple"), ("BPW (mA)", "tab:green"), ("TPS (°C)", "tab:red"))):
             self.bars.append(ax.bar(np.arange(1, 7), np.zeros(6), color=color))
             ax.set_ylabel(label)
             ax.set_xticks(range(1, 7))
-        self.ax_bars[-1].set_xlabel("face")
-        self.code_text = self.ax_codes.text(0, 1, "", family="monospace", fontsize=9.5, va="top", transform=self.ax_codes.transAxes)
+            ax.set_xlabel("face")
+        self.code_text = self.ax_codes.text(0.1, 0.92, "", family="monospace", fontsize=8.5, va="top",
+                                            transform=self.ax_codes.transAxes)
 
     def draw(self):
         r, s = self.readings, self.scene

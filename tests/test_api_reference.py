@@ -46,3 +46,30 @@ def test_built_pages_document_the_functions(module):
     missing = [n for n in public if f'id="{module}.{n}"' not in text]
     assert not missing, f"{module}: not documented on its page: {missing}"
     assert re.search(r"Parameters", text), "numpydoc sections rendered"
+
+
+# A bare |x| in reStructuredText is a substitution reference: the API build stops on it ("Undefined
+# substitution referenced"). Written as ``|x|`` (a literal) or abs(x) it is fine.
+SUBSTITUTION = re.compile(r"(?<![|\w`])\|[^|\s`][^|\n`]*\|(?![|\w`])")
+
+
+@pytest.mark.parametrize("module", MODULES)
+def test_docstrings_hold_no_bare_substitution(module):
+    mod = importlib.import_module(module)
+    texts = [(module, mod.__doc__ or "")]
+    for name, obj in vars(mod).items():
+        if name.startswith("_"):  # autodoc shows public names only
+            continue
+        if getattr(obj, "__module__", None) == module and getattr(obj, "__doc__", None):
+            texts.append((name, obj.__doc__))
+            for attr, member in vars(obj).items() if isinstance(obj, type) else ():
+                if not attr.startswith("_"):
+                    texts.append((f"{name}.{attr}", getattr(member, "__doc__", None) or ""))
+    source = (ROOT / "pkg" / Path(*module.split("."))).with_suffix(".py")
+    if not source.is_file():
+        source = ROOT / "pkg" / Path(*module.split(".")) / "__init__.py"
+    comments = re.findall(r"^\s*#:(.*)$", source.read_text(), flags=re.M)  # autodoc shows these too
+    texts += [("#: comment", c) for c in comments]
+    bad = [(name, m.group(0)) for name, text in texts for m in SUBSTITUTION.finditer(re.sub(r"``.*?``", "", text,
+                                                                                             flags=re.S))]
+    assert not bad, f"{module}: bare |...| (write ``|x|``): {bad[:5]}"

@@ -42,10 +42,31 @@ def ground_track(lat_deg, lon_deg, sunlit, title=""):
 
     Parameters
     ----------
-    lat_deg, lon_deg : array_like
-        Geodetic latitude and longitude, deg (:func:`pilsencube.orbit.ground_track`).
-    sunlit : array_like
-        Fraction of the Sun's light reaching the cube, 0...1 (:func:`pilsencube.orbit.sunlit_fraction`).
+    lat_deg, lon_deg : array_like, shape (N,)
+        Geodetic latitude and longitude of the sub-satellite point, deg
+        (:func:`pilsencube.orbit.ground_track`).
+    sunlit : array_like, shape (N,)
+        Fraction of the Sun's light reaching the cube, 0...1 (:func:`pilsencube.orbit.sunlit_fraction`);
+        below 0.5 the point is drawn as in the Earth's shadow.
+    title : str, optional
+        The axes' title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes, longitude -180...180 deg against latitude -90...90 deg, equal aspect.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import orbit_plots
+    >>> lon = np.linspace(-180.0, 180.0, 90)
+    >>> lat = 50.0 * np.sin(np.radians(lon))
+    >>> fig = orbit_plots.ground_track(lat, lon, np.ones(90), title="one orbit")
+    >>> len(fig.axes), fig.axes[0].get_xlabel(), fig.axes[0].get_title()
+    (1, 'longitude (°)', 'one orbit')
+    >>> plt.close(fig)
     """
     fig, ax = plt.subplots(figsize=(WIDTH_IN, 3.8), dpi=RASTER_DPI)
     lon = np.asarray(lon_deg, dtype=float)
@@ -72,12 +93,32 @@ def beta_and_eclipse_over_time(days, beta_deg, eclipse_fraction, title=""):
 
     Parameters
     ----------
-    days : array_like
+    days : array_like, shape (D,)
         Days from the start.
-    beta_deg : array_like
-        The Sun's angle from the orbit plane, deg.
-    eclipse_fraction : dict of str -> array_like
-        Fractions of the orbit in shadow (0...1) to draw, by label.
+    beta_deg : array_like, shape (D,)
+        The Sun's angle from the orbit plane (the beta angle), deg
+        (:func:`pilsencube.orbit.beta_angle_deg`).
+    eclipse_fraction : dict of str -> array_like, shape (D,)
+        Fractions of the orbit in shadow (0...1) to draw, by label (drawn in per cent).
+    title : str, optional
+        The top axes' title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two stacked axes sharing the time axis: beta (deg) and the orbit in shadow (%).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import orbit_plots
+    >>> days = np.arange(10.0)
+    >>> fig = orbit_plots.beta_and_eclipse_over_time(days, np.linspace(0.0, 30.0, 10),
+    ...                                              {"cylindrical": np.full(10, 0.35)})
+    >>> [ax.get_ylabel() for ax in fig.axes]
+    ['β angle (°)', 'orbit in shadow (%)']
+    >>> plt.close(fig)
     """
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(WIDTH_IN, 4.8), sharex=True)
     top.plot(days, beta_deg, color="#D55E00")
@@ -100,12 +141,33 @@ def eclipse_timeline(t, sunlit, zoom=None, title=""):
 
     Parameters
     ----------
-    t : array_like of datetime64
-    sunlit : dict of str -> array_like
+    t : array_like of datetime64, shape (N,)
+        Sample times, UTC; drawn in hours from the first.
+    sunlit : dict of str -> array_like, shape (N,)
         Sunlit fraction (0...1) by shadow model (e.g. "cylindrical", "conical").
     zoom : (array_like of datetime64, dict of str -> array_like), optional
-        Finer samples of a short window (e.g. 1 s around a shadow entry) for the right panel, seconds
-        from the window's start; default: the same samples around the first entry.
+        Finer samples of a short window (e.g. 1 s around a shadow entry) for the right panel, drawn in
+        seconds from the window's start; default: the same samples, five either side of the first entry
+        into the shadow of the first model (where its fraction falls below 0.5).
+    title : str, optional
+        The left axes' title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes side by side: the whole span (h) and the window (s), sunlight fraction 0...1.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import orbit_plots
+    >>> t = np.datetime64("2024-03-20T00:00") + np.arange(90) * np.timedelta64(60, "s")
+    >>> sunlit = (np.arange(90) % 60 < 40).astype(float)  # 40 min of sunlight, 20 of shadow
+    >>> fig = orbit_plots.eclipse_timeline(t, {"cylindrical": sunlit})
+    >>> [ax.get_xlabel() for ax in fig.axes]
+    ['time (h)', 'time in the window (s)']
+    >>> plt.close(fig)
     """
     x = _minutes(t)
     fig, (whole, right) = plt.subplots(1, 2, figsize=(WIDTH_IN, 3.0), gridspec_kw={"width_ratios": [2.2, 1]})
@@ -138,11 +200,36 @@ def readings_over_time(t, readings, eclipsed=None, title=""):
 
     Parameters
     ----------
-    t : array_like of datetime64
+    t : array_like of datetime64, shape (N,)
+        Sample times, UTC; drawn in minutes from the first.
     readings : pilsencube.Readings
-        Shape ``(len(t), 6)``.
-    eclipsed : array_like of bool, optional
-        Shaded where True.
+        Shape ``(N, 6)``: currents in A (drawn in µA), temperatures in deg C.
+    eclipsed : array_like of bool, shape (N,), optional
+        Shaded grey where True.
+    title : str, optional
+        The top axes' title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three stacked axes sharing the time axis (EPD, BPW, TPS) and one legend below them (the six faces
+        and, if shaded, the eclipse).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import pilsencube as pc
+    >>> from pilsencube import orbit_plots
+    >>> t = np.datetime64("2024-03-20T00:00") + np.arange(90) * np.timedelta64(60, "s")
+    >>> readings = pc.Readings(epd_A=np.full((90, 6), 1e-6), bpw_A=np.full((90, 6), 1e-4),
+    ...                        tps_C=np.full((90, 6), -100.0))
+    >>> fig = orbit_plots.readings_over_time(t, readings, eclipsed=np.arange(90) >= 60)
+    >>> [ax.get_ylabel() for ax in fig.axes]
+    ['EPD-365 current (µA)', 'BPW 21 current (µA)', 'TPS 230 reading (°C)']
+    >>> len(fig.legends[0].get_texts())  # the eclipse and six faces
+    7
+    >>> plt.close(fig)
     """
     x = _minutes(t)
     fig, axes = plt.subplots(3, 1, figsize=(WIDTH_IN, 7.2), sharex=True, dpi=RASTER_DPI)
@@ -172,10 +259,33 @@ def directions_over_time(t, sun_true, sun_est, nadir_true, nadir_est, eclipsed=N
 
     Parameters
     ----------
-    t : array_like of datetime64
-    sun_true, sun_est, nadir_true, nadir_est : array_like, shape (len(t), 3)
+    t : array_like of datetime64, shape (N,)
+        Sample times, UTC; drawn in minutes from the first.
+    sun_true, sun_est, nadir_true, nadir_est : array_like, shape (N, 3)
         Body-frame unit vectors; estimates NaN where undetermined.
-    eclipsed : array_like of bool, optional
+    eclipsed : array_like of bool, shape (N,), optional
+        Shaded grey where True.
+    title : str, optional
+        The top axes' title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three stacked axes sharing the time axis: the Sun's and the nadir's elevation (deg) and the
+        angular errors of both estimates (deg, log scale).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import orbit_plots
+    >>> t = np.datetime64("2024-03-20T00:00") + np.arange(90) * np.timedelta64(60, "s")
+    >>> sun, nadir = np.tile([1.0, 0.0, 0.0], (90, 1)), np.tile([0.0, 0.0, -1.0], (90, 1))
+    >>> tilt = np.array([0.0, 0.01, 0.0])  # estimates off by about 0.57 deg
+    >>> fig = orbit_plots.directions_over_time(t, sun, sun + tilt, nadir, nadir + tilt)
+    >>> len(fig.axes), fig.axes[2].get_ylabel(), fig.axes[2].get_yscale()
+    (3, 'angular error (°)', 'log')
+    >>> plt.close(fig)
     """
     x = _minutes(t)
     fig, axes = plt.subplots(3, 1, figsize=(WIDTH_IN, 6.6), sharex=True, dpi=RASTER_DPI)
@@ -214,10 +324,34 @@ def attitude_errors(t, errors_deg, eclipsed=None, title=""):
 
     Parameters
     ----------
-    t : array_like of datetime64
-    errors_deg : dict of str -> array_like, shape (len(t), 3)
-        :func:`pilsencube.orbit.attitude_error_deg` by method label (NaN where undetermined).
-    eclipsed : array_like of bool, optional
+    t : array_like of datetime64, shape (N,)
+        Sample times, UTC; drawn in minutes from the first.
+    errors_deg : dict of str -> array_like, shape (N, 3)
+        :func:`pilsencube.orbit.attitude_error_deg` by method label, deg (NaN where undetermined). The
+        first entry's three components are drawn over time; every entry's norm is histogrammed, with its
+        median in the legend.
+    eclipsed : array_like of bool, shape (N,), optional
+        Shaded grey in the top axes where True.
+    title : str, optional
+        Prefixed to the top axes' title (the first entry's label).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two stacked axes: the error about body X, Y, Z over time (deg) and the histograms of the total
+        error (deg).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import orbit_plots
+    >>> t = np.datetime64("2024-03-20T00:00") + np.arange(90) * np.timedelta64(60, "s")
+    >>> errors = np.random.default_rng(1).normal(0.0, 1.0, (90, 3))  # deg
+    >>> fig = orbit_plots.attitude_errors(t, {"TRIAD": errors})
+    >>> fig.axes[0].get_title(), fig.axes[1].get_legend().get_texts()[0].get_text()
+    ('TRIAD', 'TRIAD: median 1.32°')
+    >>> plt.close(fig)
     """
     x = _minutes(t)
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(WIDTH_IN, 6.0), gridspec_kw={"height_ratios": [1.3, 1]},
@@ -254,13 +388,43 @@ def eclipse_fraction_curves(altitudes_km, beta_deg, analytic, sampled, title="",
     Parameters
     ----------
     altitudes_km : array_like, shape (A,)
+        Orbit altitudes, km; one colour each.
     beta_deg : array_like, shape (B,)
+        Beta angles of the analytic lines, deg.
     analytic : dict of str -> array_like, shape (A, B)
-        By shadow model, :func:`pilsencube.orbit.eclipse_fraction` analytic.
+        Fractions in shadow (0...1, drawn in per cent) by shadow model ("cylindrical" solid,
+        "conical" dotted), :func:`pilsencube.orbit.eclipse_fraction` with ``method="analytic"``.
     sampled : dict of str -> array_like, shape (A, B')
-        The same sampled, at ``sampled_beta_deg``.
+        The same from sampled orbits, at ``sampled_beta_deg`` (circles: cylindrical, crosses: conical).
+    title : str, optional
+        The axes' title.
     sampled_beta_deg : array_like, shape (B',), optional
-        Where ``sampled`` was computed; default ``beta_deg[::k]``, the step ``k`` that gives ``B'`` values.
+        Where ``sampled`` was computed, deg; default ``beta_deg[::k]``, the smallest step ``k`` that gives
+        at most ``B'`` values.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes, beta (deg) against the orbit in shadow (%), the legend below it.
+
+    Raises
+    ------
+    ValueError
+        If a ``sampled`` array has not one value per ``sampled_beta_deg`` (or per default beta) for
+        each altitude.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import orbit_plots
+    >>> beta = np.linspace(0.0, 90.0, 19)
+    >>> fig = orbit_plots.eclipse_fraction_curves(
+    ...     [400.0, 600.0], beta, {"cylindrical": np.full((2, 19), 0.35)},
+    ...     {"cylindrical": np.full((2, 4), 0.35)}, sampled_beta_deg=[0.0, 30.0, 60.0, 90.0])
+    >>> len(fig.axes), fig.axes[0].get_ylabel()
+    (1, 'orbit in shadow (%)')
+    >>> plt.close(fig)
     """
     fig, ax = plt.subplots(figsize=(WIDTH_IN, 4.4))
     beta = np.asarray(beta_deg, dtype=float)

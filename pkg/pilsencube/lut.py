@@ -11,7 +11,9 @@ import numpy as np
 from . import thesis_data as td
 from .quantize import CODE_UNLIT, CODE_UNUSED, N_STATES, bin_center_deg, face_plane_angle_deg
 
+#: The angle of a word that determines none (no face lit, or not a valid unique vector), centi-deg.
 UNDEFINED = -32768
+#: The azimuth rules of :func:`azimuth_table_deg`: the thesis's (sec. 5.3.2) and the two-cosine one.
 RULES = ("thesis", "vector")
 
 
@@ -27,8 +29,36 @@ def _valid(code):
 def azimuth_table_deg(rule="thesis"):
     """The 32 x 32 quadrant table T[code_x, code_y], deg (NaN undefined).
 
-    ``"thesis"``: sec. 5.3.2: T = beta(code_y) = 90 - bin centre when both faces are lit, 90 with only the
-    Y face, 0 with only the X face. ``"vector"``: T = atan2(cos theta_y, cos theta_x) from both bin centres.
+    Parameters
+    ----------
+    rule : {"thesis", "vector"}
+        ``"thesis"``: sec. 5.3.2: T = beta(code_y) = 90 - bin centre when both faces are lit, 90 with only
+        the Y face, 0 with only the X face. ``"vector"``: T = atan2(cos theta_y, cos theta_x) from both
+        bin centres.
+
+    Returns
+    -------
+    ndarray, shape (32, 32)
+        Azimuth within the quadrant of faces 1 and 2, deg, indexed by the X face's code and the Y
+        face's; NaN where neither face is lit or a code is invalid (20-30).
+
+    Raises
+    ------
+    ValueError
+        If ``rule`` is not one of :data:`RULES`.
+
+    References
+    ----------
+    Karel 2013, sec. 5.3.2 (the azimuth rules) and sec. 5.3.5 (the 2^10-entry table).
+
+    Examples
+    --------
+    >>> import pilsencube as pc
+    >>> table = pc.lut.azimuth_table_deg()
+    >>> table.shape, float(table[5, 6]), float(table[19, 4])
+    ((32, 32), 62.5, 90.0)
+    >>> round(float(pc.lut.azimuth_table_deg("vector")[5, 6]), 2)
+    43.83
     """
     if rule not in RULES:
         raise ValueError(f"rule must be one of {RULES}, got {rule!r}")
@@ -44,12 +74,47 @@ def azimuth_table_deg(rule="thesis"):
 
 
 def elevation_table_deg():
-    """Table C.3: elevation of codes 0...19 of face 5 (face 6: the negative), deg."""
+    """Table C.3: elevation of codes 0...19 of face 5 (face 6: the negative), deg.
+
+    Returns
+    -------
+    ndarray, shape (20,)
+        90 deg minus each code's bin centre (:func:`pilsencube.quantize.face_plane_angle_deg`), deg.
+
+    References
+    ----------
+    Karel 2013, Table C.3 and sec. 5.3.5.
+
+    Examples
+    --------
+    >>> import pilsencube as pc
+    >>> table = pc.lut.elevation_table_deg()
+    >>> table.shape, table[:3].tolist(), float(table[-1])
+    ((20,), [90.0, 87.5, 82.5], 0.0)
+    """
     return face_plane_angle_deg(np.arange(N_STATES))
 
 
 def to_cdeg(deg):
-    """Degrees to integer centi-degrees, UNDEFINED for NaN."""
+    """Degrees to integer centi-degrees, UNDEFINED for NaN.
+
+    Parameters
+    ----------
+    deg : float or array_like
+        Angles, deg; NaN for undefined.
+
+    Returns
+    -------
+    ndarray of int32
+        ``round(100 * deg)``, centi-deg, the shape of ``deg``; :data:`UNDEFINED` (-32768) for NaN.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pilsencube as pc
+    >>> pc.lut.to_cdeg([12.34, -2.5, np.nan]).tolist()
+    [1234, -250, -32768]
+    """
     deg = np.asarray(deg, dtype=float)
     return np.where(np.isnan(deg), UNDEFINED, np.round(np.nan_to_num(deg) * 100)).astype(np.int32)
 
@@ -59,15 +124,40 @@ def lookup_cdeg(vector, rule="thesis"):
 
     Parameters
     ----------
-    vector : array_like of int
-        32-bit words as the processor holds them, 0 ... 2^32 - 1.
+    vector : int or array_like of int
+        32-bit words as the processor holds them, 0 ... 2^32 - 1 (the unique vector of
+        :func:`pilsencube.quantize.pack` in bits 29-0).
+    rule : {"thesis", "vector"}
+        The azimuth table used (:func:`azimuth_table_deg`).
 
     Returns
     -------
     az_cdeg, el_cdeg : ndarray of int32
+        Azimuth in [0, 36000) and elevation in [-9000, 9000], centi-deg, the shape of ``vector``.
         UNDEFINED where undetermined (azimuth: no side face lit; both: no face lit) and where the word
         is not a valid unique vector (bit 30 or 31 set, or a face with code 20-30): a bit flip never
         yields a plausible angle. :func:`c_header`'s functions return the same for every word.
+
+    Raises
+    ------
+    ValueError
+        If ``vector`` is not of an integer type or a word is outside 0 ... 2^32 - 1.
+
+    References
+    ----------
+    Karel 2013, sec. 5.3.2 (the face-pair rules) and sec. 5.3.5 (the tables).
+
+    Examples
+    --------
+    Faces 1 and 2 lit (codes 5 and 6: 20-25 and 25-30 deg from their normals), face 5 at code 9:
+
+    >>> import pilsencube as pc
+    >>> word = pc.quantize.pack([5, 6, 31, 31, 9, 31])
+    >>> az, el = pc.lut.lookup_cdeg(word)
+    >>> f"az {az / 100:.2f} deg, el {el / 100:.2f} deg"
+    'az 62.50 deg, el 47.50 deg'
+    >>> [int(a) for a in pc.lut.lookup_cdeg(1 << 31)]  # bit 31 set: not a unique vector
+    [-32768, -32768]
     """
     words = np.asarray(vector)
     if not np.issubdtype(words.dtype, np.integer):
@@ -88,23 +178,68 @@ def lookup_cdeg(vector, rule="thesis"):
     az = np.where(t == UNDEFINED, UNDEFINED, az)
     el_table = to_cdeg(elevation_table_deg())
     lit5, lit6 = _lit(codes[..., 4]), _lit(codes[..., 5])
-    el = np.where(lit5, el_table[np.clip(codes[..., 4], 0, 19)], np.where(lit6, -el_table[np.clip(codes[..., 5], 0, 19)], 0))
+    el = np.where(lit5, el_table[np.clip(codes[..., 4], 0, 19)],
+                  np.where(lit6, -el_table[np.clip(codes[..., 5], 0, 19)], 0))
     none = ~np.any(_lit(codes), axis=-1)
     az, el = np.where(valid, az, UNDEFINED), np.where(valid & ~none, el, UNDEFINED)
     return az.astype(np.int32), el.astype(np.int32)
 
 
 def memory_bytes():
-    """Flash taken by the two tables (int16), bytes."""
+    """Flash taken by the two tables (int16), bytes.
+
+    Returns
+    -------
+    dict
+        ``azimuth_table`` (32 x 32 entries) and ``elevation_table`` (20 entries), bytes.
+
+    References
+    ----------
+    Karel 2013, sec. 5.3.5 (the table sizes).
+
+    Examples
+    --------
+    >>> import pilsencube as pc
+    >>> pc.lut.memory_bytes()
+    {'azimuth_table': 2048, 'elevation_table': 40}
+    """
     return {"azimuth_table": 32 * 32 * 2, "elevation_table": N_STATES * 2}
 
 
 def c_header(rule="thesis", tvis_earth_C=td.TVIS_EARTH_C):
     """A self-contained C99 header: the two tables and lookup functions on the 30-bit unique vector.
 
-    ``tvis_earth_C``: the face split's thermopile threshold (deg C), exported as ``PC_TVIS_EARTH_CDEGC``
-    (centi-degrees): the thesis's -202.4, or the repaired on-board algorithm's
-    (:func:`pilsencube.attitude.onboard.earth_threshold_C`; ``pilsencube lut --rule vector`` uses it).
+    Parameters
+    ----------
+    rule : {"thesis", "vector"}
+        The azimuth table exported (:func:`azimuth_table_deg`).
+    tvis_earth_C : float
+        The face split's thermopile threshold, deg C, exported as ``PC_TVIS_EARTH_CDEGC``
+        (centi-degrees): the thesis's -202.4, or the repaired on-board algorithm's
+        (``pilsencube.attitude.onboard.earth_threshold_C``; ``pilsencube lut --rule vector`` uses it).
+
+    Returns
+    -------
+    str
+        The header's text: ``pc_azimuth_lut`` (1024 int16), ``pc_elevation_lut`` (20 int16) and the
+        inline functions ``pc_azimuth_cdeg`` and ``pc_elevation_cdeg``, which return what
+        :func:`lookup_cdeg` returns for every 32-bit word.
+
+    Raises
+    ------
+    ValueError
+        If ``tvis_earth_C`` is not finite or is below absolute zero (-273.15 deg C).
+
+    References
+    ----------
+    Karel 2013, sec. 5.3.5 and Table C.3.
+
+    Examples
+    --------
+    >>> import pilsencube as pc
+    >>> header = pc.lut.c_header()
+    >>> "#define PC_TVIS_EARTH_CDEGC (-20240)" in header, "pc_azimuth_lut[1024]" in header
+    (True, True)
     """
     if not np.isfinite(tvis_earth_C) or tvis_earth_C < -273.15:
         raise ValueError(f"tvis_earth_C must be a temperature above absolute zero, got {tvis_earth_C!r}")

@@ -10,6 +10,7 @@ from .attitude.thesis import apply_rules
 from .geometry import FACE_NORMALS, angle_between_deg, as_unit_vectors, azel_to_vector, vector_to_azel
 from .electronics import Electronics, electronics_for
 from .scene import Readings, Scene, simulate
+from .sensors import Tolerances, as_sensor_set
 
 #: Angle between estimated and true directions, deg (NaN where the estimate is undetermined).
 angular_error_deg = angle_between_deg
@@ -195,7 +196,8 @@ class Bound:
     parameters: tuple
 
 
-def crlb(scene, model="physical", electronics=None, albedo=None, earth_temperature_K=None):
+def crlb(scene, model="physical", electronics=None, albedo=None, earth_temperature_K=None, sensors=None,
+         tolerances=None):
     """Cramér-Rao bound of the Sun's and the Earth's directions for every scene of a batch.
 
     The Fisher information of the 18 readings, J^T diag(1/sigma^2) J: J from the forward model by
@@ -215,6 +217,14 @@ def crlb(scene, model="physical", electronics=None, albedo=None, earth_temperatu
         ``None`` (default): unknown to the estimator, a nuisance parameter estimated with the directions
         (the bound widens accordingly). A value: known to the estimator and true for every scene (it
         replaces the scene's own).
+    sensors : pilsencube.sensors.SensorSet, optional
+        The hardware (default PilsenCUBE as designed): the readings and their Jacobian are its.
+    tolerances : pilsencube.sensors.Tolerances, optional
+        The hybrid bound: the hardware's errors (each channel's scale, offset, response exponent, each
+        face's tilt) as Gaussian priors of the tolerances' size about ``sensors``, nuisance parameters like
+        the albedo. Marginalising them leaves the readings' consider covariance R + J_c P J_c^T
+        (:func:`pilsencube.likelihood.consider_whitening`; Woodbury's identity), whose Fisher
+        information J^T (R + J_c P J_c^T)^-1 J is inverted.
 
     Returns
     -------
@@ -239,11 +249,20 @@ def crlb(scene, model="physical", electronics=None, albedo=None, earth_temperatu
         return Bound(sun_deg=np.zeros(scene.shape), earth_deg=np.zeros(scene.shape),
                      covariance=np.zeros(scene.shape + (len(free), len(free))),
                      parameters=tuple(likelihood.PARAMETERS[k] for k in free))
-    ideal = simulate(scene, model=model)
+    hardware = None if sensors is None or as_sensor_set(sensors).healthy().is_nominal else sensors.healthy()
+    ideal = simulate(scene, model=model, sensors=hardware)
     if electronics is None:
         electronics = electronics_for(ideal)
-    jac = likelihood.jacobian(scene, model, electronics, free)
+    jac = likelihood.jacobian(scene, model, electronics, free, sensors=hardware)
     sigma = likelihood.stacked(electronics.reading_sigma(ideal))
+    if tolerances is not None:
+        if not isinstance(tolerances, Tolerances):
+            raise ValueError(f"tolerances must be None or a pilsencube.sensors.Tolerances, got "
+                             f"{type(tolerances).__name__}")
+        derivatives = likelihood.hardware_derivatives(scene, model, electronics, hardware, tolerances,
+                                                      measured_units=False)
+        jac = likelihood.consider_whitening(sigma, derivatives, tolerances, hardware) @ jac
+        sigma = np.ones(sigma.shape)
     cov = likelihood.fisher_covariance(jac, sigma)
     # In eclipse the Sun is not seen: the Earth's bound comes from the information without the Sun.
     eclipsed = scene.eclipsed

@@ -12,6 +12,7 @@ import numpy as np
 
 from . import detectors as det
 from .scene import READING_FIELDS, Readings, Scene, detector_signals, simulate
+from .sensors import as_sensor_set, hardware_covariance
 
 #: The unknowns, in order: the Sun's direction (2 tangent angles, rad), nadir's (2), albedo, Earth temperature (K).
 PARAMETERS = ("sun_1", "sun_2", "nadir_1", "nadir_2", "albedo", "earth_temperature_K")
@@ -44,7 +45,8 @@ def stacked(readings):
 
 def unstacked(values, model=None):
     """:func:`stacked` back into :class:`~pilsencube.scene.Readings`."""
-    return Readings(*(values[..., 6 * k:6 * k + 6] for k in range(3)), model=model)
+    f = values.shape[-1] // 3
+    return Readings(*(values[..., f * k:f * k + f] for k in range(3)), model=model)
 
 
 def measured(values, electronics):
@@ -57,14 +59,16 @@ def measured(values, electronics):
     if electronics is None:
         return values
     out = np.array(values, dtype=float)
-    out[..., 12:] = det.tps_output_for_temperature_V(out[..., 12:])
+    f = out.shape[-1] // 3
+    out[..., 2 * f:] = det.tps_output_for_temperature_V(out[..., 2 * f:])
     return out
 
 
 def measured_sigma(readings, electronics):
     """Rms noise of each of :func:`measured`'s values behind ``electronics``, (..., 18): A, A, V."""
     sigma = stacked(electronics.reading_sigma(readings))
-    sigma[..., 12:] = electronics.noise_terms("tps", 0.0 * readings.tps_C)["total"]
+    f = sigma.shape[-1] // 3
+    sigma[..., 2 * f:] = electronics.noise_terms("tps", 0.0 * readings.tps_C)["total"]
     return sigma
 
 
@@ -86,30 +90,36 @@ def moved(scene, delta, free):
                           earth_temperature_K=np.clip(scene.earth_temperature_K + step[..., 5], 1.0, 2000.0))
 
 
-def predicted(scene, model, electronics=None):
+def predicted(scene, model, electronics=None, sensors=None):
     """Stacked readings the scenes give (..., 18): ideal, or the electronics' noise-free readback."""
-    ideal = simulate(scene, model=model)
+    ideal = simulate(scene, model=model) if sensors is None else simulate(scene, model=model,
+                                                                         sensors=sensors.healthy())
     return stacked(ideal if electronics is None else electronics.mean_reading(ideal))
 
 
-def predicted_measured(scene, model, electronics=None, earths=None):
+def predicted_measured(scene, model, electronics=None, earths=None, sensors=None):
     """``measured(predicted(scene, model, electronics), electronics)``, (..., 18), without the round trips.
 
     Behind a circuit the thermopile's output voltage goes straight through the readback
     (:meth:`~pilsencube.electronics.Electronics.mean_readback`): no apparent temperature is computed
     and turned back into a voltage. ``earths`` (albedo, earth_temperature_K), each (V,) + scene.shape:
     the same geometry with V other Earths, one cap quadrature (:func:`pilsencube.scene.detector_signals`);
-    the result gets that leading axis.
+    the result gets that leading axis. ``sensors``: the hardware assumed
+    (:class:`pilsencube.sensors.SensorSet`, its faults ignored; default PilsenCUBE as designed).
     """
+    if sensors is not None and sensors.healthy().is_nominal:
+        sensors = None
     if earths is None and electronics is None:
-        return predicted(scene, model)
+        return predicted(scene, model, sensors=sensors)
     if model == "thesis" and earths is not None:  # its tables have the Earth built in
         one = predicted_measured(scene, model, electronics)
         return np.broadcast_to(one, (len(earths[0]),) + one.shape)
-    signals = detector_signals(scene, model, earths=earths)
+    signals = detector_signals(scene, model, earths=earths, sensors=sensors)
+    f = signals.shape[-1] // 3
     if electronics is None:
-        return np.concatenate([signals[..., :12], det.tps_apparent_temperature_C(signals[..., 12:])], axis=-1)
-    return np.concatenate(electronics.mean_readback(signals[..., :6], signals[..., 6:12], signals[..., 12:]), axis=-1)
+        return np.concatenate([signals[..., :2 * f], det.tps_apparent_temperature_C(signals[..., 2 * f:])], axis=-1)
+    return np.concatenate(electronics.mean_readback(signals[..., :f], signals[..., f:2 * f], signals[..., 2 * f:]),
+                          axis=-1)
 
 
 def displaced(scene, offsets, free):
@@ -129,12 +139,12 @@ def displaced(scene, offsets, free):
     return moved(batch, delta, free)
 
 
-def jacobian(scene, model, electronics=None, free=range(4)):
+def jacobian(scene, model, electronics=None, free=range(4), sensors=None):
     """d readings / d unknowns by central differences, all evaluations in one batched call, (..., 18, F)."""
     free = list(free)
     k = len(free)
     offsets = np.concatenate([np.diag(STEPS[free]), -np.diag(STEPS[free])])  # (2F, F)
-    values = predicted(displaced(scene, offsets, free), model, electronics)  # (2F, ..., 18)
+    values = predicted(displaced(scene, offsets, free), model, electronics, sensors)  # (2F, ..., 18)
     return np.moveaxis((values[:k] - values[k:]) / (2 * STEPS[free].reshape((k,) + (1,) * (len(scene.shape) + 1))),
                        0, -1)
 
@@ -159,3 +169,98 @@ def fisher_covariance(jac, sigma):
     normed = np.where(singular[..., None, None], np.eye(fisher.shape[-1]), normed)
     cov = np.linalg.inv(normed) / safe[..., :, None] / safe[..., None, :]
     return np.where(either | singular[..., None, None], np.nan, cov)
+
+
+#: Steps of :func:`hardware_derivatives`: relative scale, photodiode offset (A), thermopile offset (V), normal
+#: tilt (rad: 1e-3 spans ~65 rows of the 65536-row response table), response exponent.
+HARDWARE_STEPS = {"scale": 1e-4, "offset_A": 1e-12, "offset_V": 1e-6, "tilt": 1e-3, "exponent": 1e-3}
+
+
+def hardware_derivatives(scene, model, electronics, sensors, tolerances, base=None, measured_units=True):
+    """Each reading's derivative with respect to its own channel's hardware parameters, at ``sensors``.
+
+    Forward differences through the whole chain (forward model, electronics' readback, clipping), one
+    batched forward-model call per kind of parameter: every channel's parameter is stepped at once,
+    since a channel's reading depends on its own parameters only. Only the kinds ``tolerances`` gives a
+    non-zero rms are computed.
+
+    Parameters
+    ----------
+    scene : Scene
+    model : {"physical"}
+    electronics : Electronics or None
+    sensors : pilsencube.sensors.SensorSet or None
+        The hardware the derivatives are taken at (faults ignored); default PilsenCUBE as designed.
+    tolerances : pilsencube.sensors.Tolerances
+    base : ndarray, optional
+        ``predicted_measured(scene, model, electronics, sensors=sensors)``, if already computed.
+    measured_units : bool
+        True: the readings as :func:`predicted_measured` gives them (the thermopiles in V behind a
+        circuit); False: as :func:`predicted` does (deg C), the units of :func:`jacobian`.
+
+    Returns
+    -------
+    dict
+        As :func:`pilsencube.sensors.hardware_covariance` takes it: ``"scale"``, ``"offset"``,
+        ``"exponent"`` (..., 3F) and ``"tilt"`` (..., 2, 3F), in measured units (A, V) per unit.
+    """
+    sensors = as_sensor_set(sensors).healthy()
+    predict = predicted_measured if measured_units else predicted
+    if base is None:
+        base = predict(scene, model, electronics, sensors=sensors)
+    n, f = sensors.n_channels, sensors.n_faces
+    photo = np.arange(n) < 2 * f
+
+    def slope(other, step):
+        moved_values = predict(scene, model, electronics, sensors=other)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(step > 0, (moved_values - base) / np.where(step > 0, step, 1.0), 0.0)
+
+    out = {}
+    if tolerances.gain or tolerances.tps_gain:
+        step = np.full(n, HARDWARE_STEPS["scale"])
+        out["scale"] = slope(sensors.moved(scale=step), step)
+    if tolerances.dark_A or tolerances.tps_offset_V:
+        step = np.where(photo, HARDWARE_STEPS["offset_A"] if tolerances.dark_A else 0.0,
+                        HARDWARE_STEPS["offset_V"] if tolerances.tps_offset_V else 0.0)
+        out["offset"] = slope(sensors.moved(offset=step), step)
+    if tolerances.exponent:
+        step = np.full(n, HARDWARE_STEPS["exponent"])
+        out["exponent"] = slope(sensors.moved(exponent=step), step)
+    if tolerances.alignment_deg:
+        h = HARDWARE_STEPS["tilt"]
+        out["tilt"] = np.stack([slope(sensors.moved(normal_tilt_rad=np.tile(axis, (n, 1))), h)
+                                for axis in ([h, 0.0], [0.0, h])], axis=-2)
+    return out
+
+
+def consider_whitening(sigma, derivatives, tolerances, sensors, removed=None):
+    """The whitening matrix W of the readings' consider covariance C = R + J_c P J_c^T: W^T W = C^-1.
+
+    Parameters
+    ----------
+    sigma : ndarray, (..., 3F)
+        Each reading's noise rms (R = diag(sigma^2)), measured units.
+    derivatives, tolerances, sensors
+        As :func:`pilsencube.sensors.hardware_covariance` takes them (J_c and P).
+    removed : ndarray of bool, (..., 3F), optional
+        Channels left out (faulty): their columns of W are zero, so their residuals count for nothing
+        and the rest are whitened with the covariance of the channels kept.
+
+    Returns
+    -------
+    ndarray, (..., 3F, 3F)
+        W = L^-1, L the Cholesky factor of C (lower triangular): W r are the residuals in units of
+        their covariance.
+    """
+    sensors = as_sensor_set(sensors)
+    sigma = np.asarray(sigma, dtype=float)
+    eye = np.eye(sigma.shape[-1])
+    cov = hardware_covariance(derivatives, tolerances, sensors) + sigma[..., None] ** 2 * eye
+    if removed is not None:
+        either = removed[..., :, None] | removed[..., None, :]
+        cov = np.where(either, eye, cov)
+    whitening = np.linalg.inv(np.linalg.cholesky(cov))
+    if removed is not None:
+        whitening = np.where(removed[..., None, :], 0.0, whitening)
+    return whitening

@@ -13,9 +13,10 @@ import numpy as np
 from . import detectors as det
 from .constants import (DEFAULT_ALTITUDE_KM, EARTH_ALBEDO, EARTH_TEMPERATURE_K, MAX_ALTITUDE_KM, SPACE_TEMPERATURE_K,
                         ZERO_CELSIUS_K)
-from .earth import (cap_integrals, in_eclipse, interpolate_albedo_kernel, plate_sphere_view_factor,
-                    response_table, tabulate_cap_integrals)
+from .earth import (CAP_NODES, cap_integrals, cap_quadrature, in_eclipse, interpolate_albedo_kernel,
+                    plate_sphere_view_factor, response_table, tabulate_cap_integrals)
 from .geometry import FACE_NORMALS, as_float_array, as_unit_vectors
+from .sensors import FAULT_KINDS, as_sensor_set
 from .spectra import am0_spectrum
 
 MODELS = ("physical", "thesis")
@@ -120,7 +121,8 @@ class Readings:
     Parameters
     ----------
     epd_A, bpw_A : array_like, shape (..., 6)
-        EPD-365 and BPW 21 photocurrents of faces 1..6, A.
+        EPD-365 and BPW 21 photocurrents of faces 1..6, A. (..., F) for a sensor head of F faces
+        (:class:`pilsencube.sensors.SensorSet`); the three fields share one shape.
     tps_C : array_like, shape (..., 6)
         TPS 230 apparent temperature of faces 1..6, deg C (>= -273.15).
 
@@ -145,10 +147,15 @@ class Readings:
         if self.model is not None and self.model not in MODELS:
             raise ValueError(f"model must be None or one of {MODELS}, got {self.model!r}")
         shape = None
+        # The faces: 6 for PilsenCUBE; a sensor head of F faces gives (..., F) in all three fields.
+        ends = [np.shape(getattr(self, f.name))[-1:] for f in fields(self)[:3]]
+        faces = ends[0] if ends[0] and ends.count(ends[0]) >= 2 else (ends[1] if ends[1] else (6,))
+        faces = faces if faces and faces[0] >= 1 else (6,)
         for f in fields(self)[:3]:
             value = as_float_array(getattr(self, f.name), f.name)
-            if value.ndim == 0 or value.shape[-1] != 6:
-                raise ValueError(f"{f.name} must have shape (..., 6), got {value.shape}")
+            if value.ndim == 0 or value.shape[-1:] != faces:
+                raise ValueError(f"{f.name} must have shape (..., {faces[0]}) like the others (6 for PilsenCUBE, F for "
+                                 f"a sensor head of F faces), got {value.shape}")
             if not np.all(np.isfinite(value)):
                 raise ValueError(f"{f.name} contains NaN or infinite values")
             if shape is not None and value.shape != shape:
@@ -169,7 +176,7 @@ class Readings:
         return self.epd_A.shape[:-1]
 
 
-def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True):
+def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True, sensors=None, cube_temperature_K=None):
     """The 18 detector readings of every scene of a batch.
 
     Parameters
@@ -198,11 +205,24 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True):
     sun_direct : bool
         ``False`` leaves the Sun's direct light out (every detector): what the Earth alone gives, e.g.
         to predict and remove albedo (:func:`albedo_A` gives the photodiodes' share alone).
+    sensors : pilsencube.sensors.SensorSet, optional
+        The hardware that reads the scenes (default: PilsenCUBE as designed, exactly the readings
+        without it): each channel's own normal, angular response, scale factor, offset and temperature
+        coefficient (:mod:`pilsencube.sensors`; physical model only), and its faults. Faults act on the
+        readings as delivered, after ``noise``: ``"off"`` reads zero signal (through ``noise``: the
+        circuit's dark reading); ``"stuck_max"`` full scale (with ``noise`` the ADC's top code; without,
+        the Sun at normal incidence on that detector); ``"stuck_current"`` the reading of the
+        batch's first scene (the batch read as a time series, C order); ``"stuck_random"`` one value
+        drawn uniformly between zero signal and full scale, held; ``"random"`` a new such value in every
+        scene (drawn in signal units: A, or V for a thermopile). The random kinds need ``rng``.
+    cube_temperature_K : array_like, optional
+        The cube's temperature per scene (broadcast to ``scene.shape``), K: scales each channel by
+        ``1 + tempco_per_K (T - 298.15 K)`` (:class:`pilsencube.sensors.SensorSet`). Default: 298.15 K.
 
     Returns
     -------
     Readings
-        Arrays of shape ``scene.shape + (6,)``.
+        Arrays of shape ``scene.shape + (6,)`` (``(F,)`` for a sensor head of F faces).
     """
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a pilsencube.Scene, got {type(scene).__name__}")
@@ -210,20 +230,93 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True):
         raise ValueError(f"model must be one of {MODELS}, got {model!r}")
     if noise is not None and not hasattr(noise, "read"):
         raise ValueError(f"noise must be None or an Electronics, got {type(noise).__name__}")
-    if model == "thesis":
-        ideal = _simulate_thesis(scene, sun_direct)
+    sensors = as_sensor_set(sensors)
+    hardware = sensors.healthy()
+    if hardware.is_nominal:
+        if model == "thesis":
+            ideal = _simulate_thesis(scene, sun_direct)
+        else:
+            (ideal,) = _blocked(scene, lambda block: (_simulate_physical(block, sun_direct),))
     else:
-        (ideal,) = _blocked(scene, lambda block: (_simulate_physical(block, sun_direct),))
+        _check_sensor_model(model)
+        signals = _sensor_signals(scene, hardware, sun_direct, cube_temperature_K=cube_temperature_K)
+        f = hardware.n_faces
+        ideal = Readings(epd_A=signals[..., :f], bpw_A=signals[..., f:2 * f],
+                         tps_C=det.tps_apparent_temperature_C(signals[..., 2 * f:]), model="physical")
+    if sensors.has_faults and any(k in ("stuck_random", "random") for k in sensors.faults) \
+            and not isinstance(rng, np.random.Generator):
+        raise ValueError("faults 'stuck_random' and 'random' need rng (a numpy.random.Generator)")
     if noise is None:
-        return ideal
+        return _faulted(ideal, sensors, noise, rng)
     if int(np.prod(scene.shape)) <= BLOCK:
-        return noise.read(ideal, rng)
+        return _faulted(noise.read(ideal, rng), sensors, noise, rng)
     # Blocks of scenes bound the readout's memory (its 16 conversions per reading); the draws follow in order.
-    flat = {name: getattr(ideal, name).reshape(-1, 6) for name in READING_FIELDS}
+    faces = ideal.epd_A.shape[-1]
+    flat = {name: getattr(ideal, name).reshape(-1, faces) for name in READING_FIELDS}
     parts = [noise.read(Readings(**{k: v[start:start + BLOCK] for k, v in flat.items()}, model=model), rng)
              for start in range(0, flat["epd_A"].shape[0], BLOCK)]
-    return Readings(**{name: np.concatenate([getattr(p, name) for p in parts]).reshape(scene.shape + (6,))
+    read = Readings(**{name: np.concatenate([getattr(p, name) for p in parts]).reshape(scene.shape + (faces,))
                        for name in READING_FIELDS}, model=model)
+    return _faulted(read, sensors, noise, rng)
+
+
+def _check_sensor_model(model):
+    if model != "physical":
+        raise ValueError("a sensor set other than PilsenCUBE as designed needs model='physical' (the thesis's "
+                         "tables are of the designed cube)")
+
+
+def fault_levels(sensors, electronics=None):
+    """Each channel's reading of zero signal and of full scale, (3F,) each, in A / A / V (signal units).
+
+    With ``electronics``: its noise-free readback of no signal (a dark photodiode converts its offset)
+    and of the ADC's full scale; without: zero, and the Sun at normal incidence on the detector (the
+    thermopile: its output for that Sun).
+    """
+    f = sensors.n_faces
+    if electronics is not None:
+        zero = electronics.mean_readback(np.zeros(f), np.zeros(f), np.zeros(f))
+        full = []
+        for key in ("epd", "bpw", "tps"):
+            channel = electronics.channel(key)
+            v_in = (electronics.adc.reference_V - channel.preamp.offset_V) / channel.preamp.gain
+            level = np.clip(v_in, *det.tps_output_range_V()) if key == "tps" else v_in / channel.load_ohm
+            full.append(np.full(f, level))
+        return np.concatenate(zero), np.concatenate(full)
+    face_on = _simulate_physical(Scene(sun=[1.0, 0.0, 0.0], nadir=[-1.0, 0.0, 0.0], albedo=0.0,
+                                       earth_temperature_K=1.0))
+    full = [np.full(f, float(face_on.epd_A[0])), np.full(f, float(face_on.bpw_A[0])),
+            np.full(f, float(det.tps_output_for_temperature_V(face_on.tps_C[0])))]
+    return np.zeros(3 * f), np.concatenate(full)
+
+
+def _faulted(readings, sensors, electronics, rng):
+    """The readings with ``sensors``' faults applied (see :func:`simulate`)."""
+    if not sensors.has_faults:
+        return readings
+    values = np.concatenate([getattr(readings, f) for f in READING_FIELDS], axis=-1)
+    f = sensors.n_faces
+    values[..., 2 * f:] = det.tps_output_for_temperature_V(values[..., 2 * f:])
+    zero, full = fault_levels(sensors, electronics)
+    flat = values.reshape(-1, 3 * f)
+    for c, kind in enumerate(sensors.faults):
+        if not kind or flat.shape[0] == 0:
+            continue
+        if kind == "off":
+            flat[:, c] = zero[c]
+        elif kind == "stuck_max":
+            flat[:, c] = full[c]
+        elif kind == "stuck_current":
+            flat[:, c] = flat[0, c]
+        elif kind == "stuck_random":
+            flat[:, c] = rng.uniform(zero[c], full[c])
+        elif kind == "random":
+            flat[:, c] = rng.uniform(zero[c], full[c], size=flat.shape[0])
+        else:  # pragma: no cover - SensorSet checks the kinds
+            raise ValueError(f"unknown fault {kind!r}; the kinds are {FAULT_KINDS}")
+    values = flat.reshape(values.shape)
+    return Readings(epd_A=values[..., :f], bpw_A=values[..., f:2 * f],
+                    tps_C=det.tps_apparent_temperature_C(values[..., 2 * f:]), model=readings.model)
 
 
 def tps_without_sun_C(tps_C, sun, model="physical"):
@@ -310,7 +403,7 @@ def albedo_A(scene, model="physical", tabulated=False):
     return _blocked(scene, currents, block=TABLE_BLOCK)
 
 
-def detector_signals(scene, model="physical", earths=None):
+def detector_signals(scene, model="physical", earths=None, sensors=None, cube_temperature_K=None):
     """What the 18 detectors put out, before any electronics: photocurrents (A) and thermopile output (V).
 
     ``simulate``'s ideal readings with the thermopile left as its output voltage
@@ -327,10 +420,16 @@ def detector_signals(scene, model="physical", earths=None):
         Arrays of shape (V,) + scene.shape: the same geometry seen with V other Earths, from one cap
         quadrature (the thesis model ignores them). The result gets that leading axis.
 
+    sensors : pilsencube.sensors.SensorSet, optional
+        The hardware (default PilsenCUBE as designed); its faults are left out (they act on readings,
+        :func:`simulate`). Physical model only unless nominal.
+    cube_temperature_K : array_like, optional
+        The cube's temperature per scene, K (see :func:`simulate`).
+
     Returns
     -------
     ndarray, shape ``scene.shape + (18,)`` (``(V,) + scene.shape + (18,)`` with ``earths``)
-        EPD 1-6 (A), BPW 1-6 (A), TPS 1-6 (V).
+        EPD 1-6 (A), BPW 1-6 (A), TPS 1-6 (V); 3F channels for a sensor head of F faces.
     """
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a pilsencube.Scene, got {type(scene).__name__}")
@@ -338,6 +437,10 @@ def detector_signals(scene, model="physical", earths=None):
         raise ValueError(f"model must be one of {MODELS}, got {model!r}")
     if earths is not None:
         earths = [np.broadcast_to(np.asarray(a, dtype=float), (len(a),) + scene.shape) for a in earths]
+    hardware = as_sensor_set(sensors).healthy()
+    if not hardware.is_nominal:
+        _check_sensor_model(model)
+        return _sensor_signals(scene, hardware, True, earths, cube_temperature_K)
     if model == "thesis":
         r = _simulate_thesis(scene)
         out = np.concatenate([r.epd_A, r.bpw_A, det.tps_output_for_temperature_V(r.tps_C)], axis=-1)
@@ -424,6 +527,60 @@ def _joined(pieces, shape):
                         model=pieces[0].model)
     out = np.concatenate(pieces, axis=-2)
     return out.reshape(out.shape[:-2] + shape + out.shape[-1:])
+
+
+def _sensor_signals(scene, sensors, sun_direct=True, earths=None, cube_temperature_K=None):
+    """What each channel of ``sensors`` puts out, (..., 3F): A, A, V (``(V,) + ...`` with ``earths``)."""
+    extras = list(earths) if earths is not None else []
+    if cube_temperature_K is not None:
+        extras.append(np.broadcast_to(as_float_array(cube_temperature_K, "cube_temperature_K"), (1,) + scene.shape))
+
+    def compute(block, *variants):
+        earth = dict(zip(("albedo", "earth_temperature_K"), variants[:2])) if earths is not None else {}
+        temperature = variants[-1][0] if cube_temperature_K is not None else None
+        epd, bpw, radiance = _sensor_outputs(block, sensors, sun_direct, **earth)
+        signals = np.concatenate(np.broadcast_arrays(epd, bpw, det.tps_output_V(radiance)), axis=-1)
+        return (sensors.apply(signals, temperature),)
+
+    return _blocked(scene, compute, extras)[0]
+
+
+def _sensor_outputs(scene, sensors, sun_direct=True, albedo=None, earth_temperature_K=None):
+    """:func:`_physical_outputs` for any sensor head: every channel on its own normal with its own response.
+
+    The cap quadrature of :func:`pilsencube.earth.cap_integrals`, each node looked up in the channel's own
+    column of :meth:`pilsencube.sensors.SensorSet.response_table` (nearest row).
+    """
+    albedo = scene.albedo if albedo is None else albedo
+    earth_temperature_K = scene.earth_temperature_K if earth_temperature_K is None else earth_temperature_K
+    f, n = sensors.n_faces, sensors.n_channels
+    sun_band = _solar_band_responses()
+    cap = cap_quadrature(scene.sun, scene.nadir, scene.altitude_km, *CAP_NODES)
+    table = sensors.response_table(RESPONSE_TABLE_SIZE)
+    size = table.shape[0] - 1
+    scaled = cap.local.astype(np.float32) @ ((cap.basis @ sensors.normals.T) * size).astype(np.float32)  # (..., M, C)
+    np.maximum(scaled, 0.0, out=scaled)
+    scaled += 0.5
+    response = table[scaled.astype(np.int32), np.arange(n)]
+    weights = np.stack([cap.weights_sr * np.clip(cap.cos_solar_zenith, 0.0, None), cap.weights_sr],
+                       axis=-2).astype(np.float32)
+    kernels = (weights @ response).astype(float)  # (..., 2, C), sr
+    albedo_over_pi = np.asarray(albedo)[..., None] / np.pi
+    lit_ground, view = kernels[..., 0, :], kernels[..., 1, :]
+    epd = det.EPD365.area_m2 * sun_band["epd"] * albedo_over_pi * lit_ground[..., :f]
+    bpw = det.BPW21.area_m2 * sun_band["bpw"] * albedo_over_pi * lit_ground[..., f:2 * f]
+    omega = det.tps_weighted_solid_angle_sr()
+    earth_view = view[..., 2 * f:]
+    radiance = (sun_band["tps"] * albedo_over_pi * lit_ground[..., 2 * f:]
+                + det.tps_band_radiance(earth_temperature_K)[..., None] * earth_view
+                + det.tps_band_radiance(SPACE_TEMPERATURE_K) * (omega - earth_view)) / omega
+    if not sun_direct:
+        return epd, bpw, radiance
+    sunlit = ~scene.eclipsed[..., None]
+    g = sensors.angular_response(scene.sun @ sensors.normals.T) * sunlit
+    epd = epd + det.EPD365.area_m2 * sun_band["epd"] * g[..., :f]
+    bpw = bpw + det.BPW21.area_m2 * sun_band["bpw"] * g[..., f:2 * f]
+    return epd, bpw, radiance + sun_band["tps"] * g[..., 2 * f:] / omega
 
 
 def _simulate_thesis(scene, sun_direct=True):

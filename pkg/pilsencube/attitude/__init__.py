@@ -10,6 +10,7 @@ import numpy as np
 from ..constants import DEFAULT_ALTITUDE_KM, EARTH_ALBEDO, EARTH_TEMPERATURE_K
 from ..electronics import Electronics
 from ..scene import MODELS, READING_FIELDS, Readings, Scene
+from ..sensors import Tolerances, as_sensor_set
 from .common import Estimate
 from .least_squares import least_squares_estimate
 from .ml import ml_estimate
@@ -30,7 +31,8 @@ ALTITUDE_STEP_KM = 1.0
 
 
 def estimate(readings, method="thesis", model=None, altitude_km=DEFAULT_ALTITUDE_KM, albedo=EARTH_ALBEDO,
-             earth_temperature_K=EARTH_TEMPERATURE_K, electronics=None):
+             earth_temperature_K=EARTH_TEMPERATURE_K, electronics=None, sensors=None, tolerances=None,
+             reject_faults=None):
     """Azimuth and elevation of the Sun and the Earth from a batch of readings.
 
     Parameters
@@ -66,6 +68,20 @@ def estimate(readings, method="thesis", model=None, altitude_km=DEFAULT_ALTITUDE
     electronics : Electronics, optional
         ``method="ml"`` only: the circuit that made the readings (its noise weights them, its readback is
         predicted). ``None``: ideal readings, weighted by 0.1 % of each reading.
+    sensors : pilsencube.sensors.SensorSet, optional
+        The hardware the estimator assumes (default PilsenCUBE as designed; e.g. a calibration's
+        ``Calibration.sensors``). ``"ml"`` predicts its readings with it (its start, the vector
+        estimate, needs PilsenCUBE's six faces); ``"vector"`` and ``"least_squares"`` take only the
+        nominal hardware; ``"thesis"`` and ``"onboard"`` need PilsenCUBE's six faces along +-X, +-Y, +-Z
+        (a ValueError otherwise) and use their own tables.
+    tolerances : pilsencube.sensors.Tolerances, optional
+        ``method="ml"`` only: how far the true hardware may be from ``sensors``. Carried into the
+        readings' covariance (consider covariance R + J_c P J_c^T, :mod:`pilsencube.attitude.ml`), so a
+        cube built within them is neither rejected nor over-trusted: ``sun_sigma_deg`` and
+        ``earth_sigma_deg`` include the hardware's share.
+    reject_faults : bool, optional
+        ``method="ml"``: leave out channels the residuals show faulty (default: True with
+        ``tolerances``); ``Estimate.faulty`` names them per scene.
 
     Returns
     -------
@@ -88,6 +104,18 @@ def estimate(readings, method="thesis", model=None, altitude_km=DEFAULT_ALTITUDE
     tables = model if method in ("thesis", "onboard") or model != "published" else "thesis"
     if method != "ml" and (albedo is None or earth_temperature_K is None or electronics is not None):
         raise ValueError("albedo=None, earth_temperature_K=None (fit them) and electronics are for method='ml'")
+    sensor_set = as_sensor_set(sensors)
+    if tolerances is not None and not isinstance(tolerances, Tolerances):
+        raise ValueError(f"tolerances must be None or a pilsencube.sensors.Tolerances, got {type(tolerances).__name__}")
+    if method != "ml" and (tolerances is not None or reject_faults):
+        raise ValueError("tolerances and reject_faults are for method='ml'")
+    if method in ("thesis", "onboard"):
+        sensor_set.require_pilsencube(f"method={method!r}")
+    elif method == "ml":
+        sensor_set.require_pilsencube("method='ml' (its start is the vector estimate)")
+    elif not sensor_set.healthy().is_nominal:
+        raise ValueError(f"method={method!r} assumes PilsenCUBE's hardware as designed; a calibrated or other "
+                         "sensor set goes to method='ml'")
     if electronics is not None and not isinstance(electronics, Electronics):
         raise ValueError(f"electronics must be None or a pilsencube.electronics.Electronics, got "
                          f"{type(electronics).__name__} (an ADC goes inside one: electronics_for(readings, adc=...))")
@@ -101,8 +129,10 @@ def estimate(readings, method="thesis", model=None, altitude_km=DEFAULT_ALTITUDE
         plain = estimator
 
         def estimator(subset, tables, altitude, albedo, temperature):
+            extra = {} if sensors is None and tolerances is None and reject_faults is None else {
+                "sensors": sensors, "tolerances": tolerances, "reject_faults": reject_faults}
             return plain(subset, tables, altitude, None if albedo == _UNKNOWN else albedo,
-                         None if temperature == _UNKNOWN else temperature, electronics=electronics)
+                         None if temperature == _UNKNOWN else temperature, electronics=electronics, **extra)
     flat = assumed.reshape(-1, 3)
     n = flat.shape[0]
     if n and np.all(flat == flat[0]):  # one assumed scene (the usual case): no sort needed

@@ -24,6 +24,9 @@ class Estimate:
     scene explains the readings (see :mod:`pilsencube.attitude.least_squares`, :mod:`pilsencube.attitude.ml`).
     ``sun_sigma_deg``, ``earth_sigma_deg`` (maximum likelihood): 1-sigma angular uncertainty, deg;
     ``albedo``, ``earth_temperature_K`` (maximum likelihood): fitted or given, NaN where inconsistent.
+    ``faulty`` (maximum likelihood with ``tolerances`` or ``reject_faults``; None otherwise): bool
+    (..., 3F), True for the channels (stacked EPD 1-6, BPW 1-6, TPS 1-6) the scene's fit left out as
+    faulty, found by their residuals.
     """
 
     sun_az: np.ndarray
@@ -40,6 +43,7 @@ class Estimate:
     earth_sigma_deg: np.ndarray | None = None
     albedo: np.ndarray | None = None
     earth_temperature_K: np.ndarray | None = None
+    faulty: np.ndarray | None = None
 
     @property
     def sun_vector(self):

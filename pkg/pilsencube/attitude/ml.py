@@ -30,6 +30,7 @@ from ..earth import angular_radius_rad
 from ..geometry import vector_to_azel
 from ..quantize import model_curves
 from ..scene import READING_FIELDS, Readings, Scene
+from ..sensors import NOMINAL, hardware_covariance
 from .common import Estimate, tps_without_contrast
 from .vector import vector_estimate
 
@@ -61,7 +62,7 @@ def _sigma(readings, electronics, curves):
                            for f, floor in zip(("epd_A", "bpw_A", "tps_C"), floors)], axis=-1)
 
 
-def _forward_jacobian(scene, base, model, electronics, free):
+def _forward_jacobian(scene, base, model, electronics, free, sensors=None):
     """d readings / d unknowns by forward differences from ``base`` (the scenes' own readings), (n, 18, k).
 
     The displaced directions share one batched call; the albedo and temperature steps another, on the
@@ -80,19 +81,19 @@ def _forward_jacobian(scene, base, model, electronics, free):
     if angles:
         offsets = np.moveaxis(signed[:, angles, None] * np.eye(len(angles)), -2, 0)  # (a, n, a)
         moved = likelihood.predicted_measured(likelihood.displaced(scene, offsets, [free[i] for i in angles]), model,
-                                              electronics)
+                                              electronics, sensors=sensors)
         for row, i in enumerate(angles):
             columns[i] = moved[row]
     if earths:
         albedo = np.stack([scene.albedo + (signed[:, i] if free[i] == 4 else 0.0) for i in earths])
         temperature = np.stack([scene.earth_temperature_K + (signed[:, i] if free[i] == 5 else 0.0) for i in earths])
-        other = likelihood.predicted_measured(scene, model, electronics, earths=(albedo, temperature))
+        other = likelihood.predicted_measured(scene, model, electronics, earths=(albedo, temperature), sensors=sensors)
         for row, i in enumerate(earths):
             columns[i] = other[row]
     return np.stack([(c - base) / signed[:, i, None] for i, c in enumerate(columns)], axis=-1)
 
 
-def _fit(scene, observed, sigma, model, electronics, free, iterations):
+def _fit(scene, observed, sigma, model, electronics, free, iterations, sensors=None):
     """Levenberg-Marquardt over the ``free`` unknowns of a flat batch of scenes.
 
     The Jacobian is computed by forward differences at the start, then kept up to date by Broyden's
@@ -105,9 +106,9 @@ def _fit(scene, observed, sigma, model, electronics, free, iterations):
     steps = likelihood.STEPS[free]
     k = len(free)
     eye = np.eye(k)
-    base = likelihood.predicted_measured(scene, model, electronics)
-    cost = np.sum(((observed - base) / sigma) ** 2, axis=-1)
-    jacobians = _forward_jacobian(scene, base, model, electronics, free)
+    base = likelihood.predicted_measured(scene, model, electronics, sensors=sensors)
+    cost = np.sum(_whitened(observed - base, sigma) ** 2, axis=-1)
+    jacobians = _forward_jacobian(scene, base, model, electronics, free, sensors)
     damping = np.full(cost.shape, 1e-3)
     rejected = np.zeros(cost.shape, dtype=int)
     active = np.arange(cost.size)
@@ -115,9 +116,9 @@ def _fit(scene, observed, sigma, model, electronics, free, iterations):
         if active.size == 0:
             break
         now, obs, sig, jac = _rows(scene, active), observed[active], sigma[active], jacobians[active]
-        weighted = jac / sig[..., None]
+        weighted = _whitened_jacobian(jac, sig)
         jtj = np.swapaxes(weighted, -1, -2) @ weighted
-        grad = np.swapaxes(weighted, -1, -2) @ ((obs - base[active]) / sig)[..., None]
+        grad = np.swapaxes(weighted, -1, -2) @ _whitened(obs - base[active], sig)[..., None]
         # Marquardt's scaling. An unknown the readings hardly see (the Sun deep in eclipse) does not move:
         # its steps would come from round-off and throw the fit out of the shadow.
         diagonal = np.diagonal(jtj, axis1=-2, axis2=-1)
@@ -132,8 +133,8 @@ def _fit(scene, observed, sigma, model, electronics, free, iterations):
             reachable = np.sum(grad[..., 0] * np.linalg.solve(jtj + floor[..., None] * eye, grad)[..., 0], axis=-1)
         step = np.where(np.isfinite(step), step, 0.0)
         trial = likelihood.moved(now, step, free)
-        trial_base = likelihood.predicted_measured(trial, model, electronics)
-        trial_cost = np.sum(((obs - trial_base) / sig) ** 2, axis=-1)
+        trial_base = likelihood.predicted_measured(trial, model, electronics, sensors=sensors)
+        trial_cost = np.sum(_whitened(obs - trial_base, sig) ** 2, axis=-1)
         # Broyden: the readings moved by (trial - base) for the unknowns' change; scaled by the steps so
         # that radians, albedo and kelvins weigh alike.
         taken = step.copy()
@@ -160,7 +161,7 @@ def _fit(scene, observed, sigma, model, electronics, free, iterations):
             poor = better & ~(gain > REFRESH * foretold) & (reachable > 10 * SETTLED)
         stale = active[poor | (rejected[active] >= 2)]
         if stale.size:
-            jacobians[stale] = _forward_jacobian(_rows(scene, stale), base[stale], model, electronics, free)
+            jacobians[stale] = _forward_jacobian(_rows(scene, stale), base[stale], model, electronics, free, sensors)
             rejected[stale] = 0
         converged = (reachable < CONVERGED) | (better & ((gain < CONVERGED) | (reachable < SETTLED)))
         active = active[~converged & (damping[active] < 1e8)]
@@ -168,6 +169,25 @@ def _fit(scene, observed, sigma, model, electronics, free, iterations):
 
 
 _FIELDS = ("sun", "nadir", "altitude_km", "albedo", "earth_temperature_K")
+
+
+def _whitened(residual, sigma):
+    """Residuals in units of their noise: divided by ``sigma`` (..., C), or ``sigma`` (n, C, C) a whitening
+    matrix W (W^T W = C^-1, the inverse covariance of the readings) applied to each scene's residuals
+    (residual's leading axes broadcast against n)."""
+    if sigma.ndim == 3:
+        return np.einsum("...ij,...j->...i", sigma, residual)
+    return residual / sigma
+
+
+def _whitened_jacobian(jac, sigma):
+    """:func:`_whitened` for Jacobians (n, C, k)."""
+    return sigma @ jac if sigma.ndim == 3 else jac / sigma[..., None]
+
+
+def _tiled(sigma, count):
+    """``count`` copies of the rows of ``sigma`` one after another (2-D: ``np.tile(sigma, (count, 1))``)."""
+    return np.tile(sigma, (count, 1)) if sigma.ndim == 2 else np.concatenate([sigma] * count)
 
 
 def _where(mask, a, b):
@@ -186,7 +206,7 @@ def _put(values, rows, new):
     return out
 
 
-def _dusk_start(scene, observed, sigma, model, electronics):
+def _dusk_start(scene, observed, sigma, model, electronics, sensors=None):
     """The Sun behind the Earth where, of nine candidates, it best explains the readings (nadir, albedo and
     temperature as in ``scene``).
 
@@ -203,11 +223,13 @@ def _dusk_start(scene, observed, sigma, model, electronics):
     candidates = np.concatenate([nadir[None], ring])  # (9, m, 3)
     tiled = Scene(**{**{name: np.broadcast_to(getattr(scene, name), (9,) + getattr(scene, name).shape)
                         for name in _FIELDS}, "sun": candidates})
-    costs = np.sum(((observed - likelihood.predicted_measured(tiled, model, electronics)) / sigma) ** 2, axis=-1)
+    costs = np.sum(_whitened(observed - likelihood.predicted_measured(tiled, model, electronics, sensors=sensors),
+                             sigma) ** 2, axis=-1)
     return np.take_along_axis(candidates, np.argmin(costs, axis=0)[None, :, None], axis=0)[0]
 
 
-def _group_fit(start, observed, sigma, model, electronics, free, iterations, corners, uncertain=None):
+def _group_fit(start, observed, sigma, model, electronics, free, iterations, corners, uncertain=None, sensors=None,
+               dropped=None):
     """Fit one group of scenes over the ``free`` unknowns; with ``corners``, inconsistent fits start again
     with the Sun at the cube's corners that best explain the readings (:data:`RETRY_STARTS` of the eight),
     and the best fit is kept.
@@ -217,8 +239,8 @@ def _group_fit(start, observed, sigma, model, electronics, free, iterations, cor
     uncertainty is computed over, when more than the fitted ones (held ones that the readings may still
     see, e.g. the Sun in eclipse near the limb: its position in the shadow is not known).
     """
-    scene, cost, jac, base = _fit(start, observed, sigma, model, electronics, free, iterations)
-    limit = chi2.ppf(CONSISTENCY_QUANTILE, observed.shape[-1] - len(free))
+    scene, cost, jac, base = _fit(start, observed, sigma, model, electronics, free, iterations, sensors)
+    limit = chi2.ppf(CONSISTENCY_QUANTILE, observed.shape[-1] - len(free) - (0 if dropped is None else dropped))
     retry = np.flatnonzero(cost > limit) if corners else np.array([], dtype=int)
     if retry.size:
         # The Sun at each corner of the cube (outside the Earth's disk), the RETRY_STARTS of them that
@@ -229,15 +251,15 @@ def _group_fit(start, observed, sigma, model, electronics, free, iterations, cor
         rho = angular_radius_rad(tiled.altitude_km)[:, None] + EDGE_MARGIN_RAD
         starts = Scene._trusted(**{**{name: getattr(tiled, name) for name in _FIELDS},
                                    "sun": _apart(np.repeat(CORNERS, retry.size, axis=0), tiled.nadir, rho)})
-        predicted = likelihood.predicted_measured(starts, model, electronics)
-        start_cost = np.sum(((np.tile(observed[retry], (count, 1)) - predicted) / np.tile(sigma[retry], (count, 1))) ** 2,
-                            axis=-1).reshape(count, retry.size)
+        predicted = likelihood.predicted_measured(starts, model, electronics, sensors=sensors)
+        start_cost = np.sum(_whitened(np.tile(observed[retry], (count, 1)) - predicted, _tiled(sigma[retry], count))
+                            ** 2, axis=-1).reshape(count, retry.size)
         chosen = np.argsort(start_cost, axis=0, kind="stable")[:RETRY_STARTS]  # (RETRY_STARTS, m) corners
         flat = (chosen * retry.size + np.arange(retry.size)).ravel()
         tiles = (RETRY_STARTS, 1)
         fitted, fitted_cost, fitted_jac, fitted_base = _fit(_rows(starts, flat), np.tile(observed[retry], tiles),
-                                                            np.tile(sigma[retry], tiles), model, electronics, free,
-                                                            iterations)
+                                                            _tiled(sigma[retry], RETRY_STARTS), model, electronics,
+                                                            free, iterations, sensors)
         choice = np.argmin(np.concatenate([cost[retry][None], fitted_cost.reshape(RETRY_STARTS, retry.size)]), axis=0)
         improved = choice > 0
         pick = (choice - 1) * retry.size + np.arange(retry.size)
@@ -248,10 +270,13 @@ def _group_fit(start, observed, sigma, model, electronics, free, iterations, cor
     # The uncertainty as the Cramér-Rao bound has it: the Jacobian and the noise at the fit.
     if uncertain is not None:  # the held unknowns' columns differenced at the fit, the others kept
         held = [p for p in uncertain if p not in free]
-        extra = _forward_jacobian(scene, base, model, electronics, held)
+        extra = _forward_jacobian(scene, base, model, electronics, held, sensors)
         jac = np.stack([jac[..., free.index(p)] if p in free else extra[..., held.index(p)] for p in uncertain], axis=-1)
         free = uncertain
-    cov = likelihood.fisher_covariance(jac, sigma)
+    if sigma.ndim == 3:  # a whitening matrix: the information of the whitened readings
+        cov = likelihood.fisher_covariance(sigma @ jac, np.ones(observed.shape))
+    else:
+        cov = likelihood.fisher_covariance(jac, sigma)
     where = {p: free.index(p) for p in free}
 
     def sigma_deg(first, second):
@@ -260,7 +285,7 @@ def _group_fit(start, observed, sigma, model, electronics, free, iterations, cor
         i, j = where[first], where[second]
         return np.degrees(np.sqrt(cov[..., i, i] + cov[..., j, j]))
 
-    return scene, cost, np.full(cost.shape, limit), sigma_deg(0, 1), sigma_deg(2, 3)
+    return scene, cost, np.broadcast_to(limit, cost.shape).copy(), sigma_deg(0, 1), sigma_deg(2, 3)
 
 
 def _apart(v, fixed, angle_rad):
@@ -274,7 +299,7 @@ def _apart(v, fixed, angle_rad):
 
 
 def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, earth_temperature_K=None,
-                electronics=None, iterations=12):
+                electronics=None, iterations=12, sensors=None, tolerances=None, reject_faults=None):
     """See :func:`pilsencube.estimate` (method="ml"); the assumed values are scalars here, None = unknown.
 
     Scenes whose photodiodes show no Sun (the vector estimate finds none) are fitted for nadir and the
@@ -289,13 +314,27 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
     Estimate
         With ``sun_sigma_deg``, ``earth_sigma_deg`` (1-sigma from the Fisher information at the fit),
         ``albedo`` and ``earth_temperature_K`` (fitted, or the given values), ``consistent`` (chi-square
-        test passed) and ``per_detector["chi2"]``.
+        test passed) and ``per_detector["chi2"]``; ``faulty`` (with ``reject_faults``): the channels left
+        out of each scene's fit.
+
+    With ``tolerances`` the readings' covariance is the consider covariance R + J_c P J_c^T
+    (:func:`pilsencube.likelihood.consider_whitening`): J_c each reading's derivative with respect to its
+    channel's hardware parameters (:func:`pilsencube.likelihood.hardware_derivatives`), P the
+    tolerances' variances. It is evaluated at the start (the vector estimate) and the scenes are fitted;
+    then again at that fit, and fitted once more from it. The chi-square, the test and the reported
+    uncertainties use the covariance at the fit.
+
+    ``reject_faults`` (default: True with ``tolerances``): while a scene's fit fails the chi-square test,
+    the channel with the largest normalised residual (Baarda's w-test: the residual over its own rms
+    after the fit) is left out, at most :data:`MAX_FAULTY` channels, and the scene fitted again (the
+    test's degrees of freedom one fewer each time).
     """
     start_albedo = EARTH_ALBEDO if albedo is None else albedo
     start_temperature = EARTH_TEMPERATURE_K if earth_temperature_K is None else earth_temperature_K
     assumed = {"altitude_km": altitude_km, "albedo": start_albedo, "earth_temperature_K": start_temperature}
     shape = readings.shape
-    readings = Readings(**{f: getattr(readings, f).reshape(-1, 6) for f in READING_FIELDS}, model=readings.model)
+    faces = readings.epd_A.shape[-1]
+    readings = Readings(**{f: getattr(readings, f).reshape(-1, faces) for f in READING_FIELDS}, model=readings.model)
     observed = likelihood.measured(likelihood.stacked(readings), electronics)
     sigma = _sigma(readings, electronics, model_curves(model, **assumed))
     free = [0, 1, 2, 3] + [k for k, value in ((4, albedo), (5, earth_temperature_K)) if value is None]
@@ -311,37 +350,140 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
            "earth_temperature_K": np.full(n, float(start_temperature)), "cost": np.zeros(n), "limit": np.zeros(n),
            "sun_sigma": np.full(n, np.nan), "earth_sigma": np.full(n, np.nan)}
 
-    def run(rows, free_here, corners, uncertain=None):
+    told = None if sensors is None or sensors.healthy().is_nominal else sensors.healthy()
+    removed = np.zeros(observed.shape, dtype=bool)
+
+    def run(rows, free_here, corners, uncertain=None, weights=None):
         start = Scene(sun=fit["sun"][rows], nadir=fit["nadir"][rows], altitude_km=altitude_km,
                       albedo=fit["albedo"][rows], earth_temperature_K=fit["earth_temperature_K"][rows])
-        scene, *rest = _group_fit(start, observed[rows], sigma[rows], model, electronics, free_here, iterations, corners,
-                                  uncertain)
+        weights = sigma if weights is None else weights
+        scene, *rest = _group_fit(start, observed[rows], weights[rows], model, electronics, free_here, iterations,
+                                  corners, uncertain, sensors=told,
+                                  dropped=removed[rows].sum(axis=-1) if removed.any() else None)
         for name in ("sun", "nadir", "albedo", "earth_temperature_K"):
             fit[name][rows] = getattr(scene, name)
         for name, value in zip(("cost", "limit", "sun_sigma", "earth_sigma"), rest):
             fit[name][rows] = value
 
-    dark = np.flatnonzero(~np.isfinite(vector.sun_vector[:, 0]))
+    def current(rows=slice(None)):
+        return Scene(sun=fit["sun"][rows], nadir=fit["nadir"][rows], altitude_km=altitude_km,
+                     albedo=fit["albedo"][rows], earth_temperature_K=fit["earth_temperature_K"][rows])
+
+    def whitening(rows=slice(None), left_out=None, at=None):
+        left_out = removed[rows] if left_out is None else left_out
+        if tolerances is None:
+            return _diagonal_weights(sigma[rows], left_out)
+        at = current(rows) if at is None else at
+        derivatives = likelihood.hardware_derivatives(at, model, electronics, told, tolerances)
+        return likelihood.consider_whitening(sigma[rows], derivatives, tolerances, told, left_out)
+
     unseen_albedo = np.zeros(n, dtype=bool)
-    if dark.size:
-        # Behind the Earth's centre first; where dusk in view leaves the readings unexplained, the Sun moves
-        # to the best of the candidates near the limb (at the fitted nadir and temperature) and they are
-        # fitted again.
-        held, uncertain = [p for p in free if p not in (0, 1, 4)], [p for p in free if p != 4]
-        fit["sun"][dark] = nadir0[dark]
-        run(dark, held, corners=False, uncertain=uncertain)
-        dusk = dark[fit["cost"][dark] > fit["limit"][dark]]
-        if dusk.size:
-            now = Scene(sun=fit["sun"][dusk], nadir=fit["nadir"][dusk], altitude_km=altitude_km,
-                        albedo=fit["albedo"][dusk], earth_temperature_K=fit["earth_temperature_K"][dusk])
-            fit["sun"][dusk] = _dusk_start(now, observed[dusk], sigma[dusk], model, electronics)
-            run(dusk, held, corners=False, uncertain=uncertain)
-        explained = fit["cost"][dark] <= fit["limit"][dark]
-        unseen_albedo[dark[explained]] = albedo is None
-        dark = dark[explained]
-    others = np.setdiff1d(np.arange(n), dark)
-    if others.size:
-        run(others, free, corners=True)
+
+    def solve(weights, first):
+        dark = np.flatnonzero(~np.isfinite(vector.sun_vector[:, 0]))
+        if dark.size:
+            # Behind the Earth's centre first; where dusk in view leaves the readings unexplained, the Sun
+            # moves to the best of the candidates near the limb (at the fitted nadir and temperature) and
+            # they are fitted again.
+            held, uncertain = [p for p in free if p not in (0, 1, 4)], [p for p in free if p != 4]
+            if first:
+                fit["sun"][dark] = nadir0[dark]
+            run(dark, held, corners=False, uncertain=uncertain, weights=weights)
+            dusk = dark[fit["cost"][dark] > fit["limit"][dark]]
+            if dusk.size:
+                fit["sun"][dusk] = _dusk_start(current(dusk), observed[dusk], weights[dusk], model, electronics,
+                                               sensors=told)
+                run(dusk, held, corners=False, uncertain=uncertain, weights=weights)
+            explained = fit["cost"][dark] <= fit["limit"][dark]
+            unseen_albedo[dark[explained]] = albedo is None
+            dark = dark[explained]
+        others = np.setdiff1d(np.arange(n), dark)
+        if others.size:
+            run(others, free, corners=first, weights=weights)
+
+    if tolerances is None:
+        solve(sigma, first=True)
+    else:
+        solve(whitening(), first=True)
+        solve(whitening(), first=False)
+    if reject_faults is None:
+        reject_faults = tolerances is not None
+    one_kind = _one_kind_starts(readings, model, assumed, model_curves(model, **assumed)) if reject_faults else None
+    for _ in range(MAX_FAULTY if reject_faults else 0):
+        bad = np.flatnonzero(fit["cost"] > fit["limit"])
+        if bad.size == 0:
+            break
+        # Candidates: the two channels with the largest normalised residuals after the fit, and the channel
+        # farthest from what the Sun of each kind of photodiode alone predicts (a fault that pulled the fit
+        # to itself hides among the residuals, not from the other kind). Each is left out in turn and the
+        # scene fitted again (a photodiode under suspicion from the other kind's Sun; if still unexplained,
+        # from the cube's corners), and the candidate whose fit explains the rest best is taken.
+        start = current(bad)
+        ranked = _ranked_channels(start, observed[bad], whitening(bad), model, electronics, free, told)
+        candidates = [(ranked[:, 0], None), (ranked[:, 1], None)]
+        suns = []
+        spread = sigma[bad] ** 2
+        if tolerances is not None:
+            derivatives = likelihood.hardware_derivatives(start, model, electronics, told, tolerances)
+            spread = spread + np.diagonal(hardware_covariance(derivatives, tolerances, told or NOMINAL),
+                                          axis1=-2, axis2=-1)
+        # A thermopile's fault moves nadir: nadir from a grid, the Sun as fitted, by a cost that no single
+        # channel can dominate (each squared normalised residual capped at ROBUST_CAP).
+        robust = _robust_nadir(start, observed[bad], spread, model, electronics, told, outside)
+        for kind in (0, 1):
+            # That kind's Sun and nadir, the assumed albedo and temperature; where that kind sees no Sun,
+            # the Sun behind the Earth (the fit cannot enter an eclipse).
+            sun, nadir = one_kind[kind][0][bad], one_kind[kind][1][bad]
+            nadir = np.where(np.isfinite(nadir[:, :1]), nadir, start.nadir)
+            lit = np.isfinite(sun[:, :1])
+            sun = np.where(lit, sun, nadir)
+            seen = Scene(sun=sun, nadir=np.where(lit, _apart(nadir, sun, outside), nadir), altitude_km=altitude_km,
+                         albedo=float(start_albedo), earth_temperature_K=float(start_temperature))
+            suns.append(seen)
+        for seen in suns + [robust]:
+            far = np.abs(observed[bad] - likelihood.predicted_measured(seen, model, electronics, sensors=told))
+            candidates.append((np.argmax(np.where(removed[bad], -np.inf, far / np.sqrt(spread)), axis=-1), seen))
+        m = bad.size
+        best = {"excess": np.full(m, np.inf), "left_out": removed[bad].copy(), "rest": [fit[k][bad].copy() for k in
+                ("cost", "limit", "sun_sigma", "earth_sigma")], "scene": {k: fit[k][bad].copy() for k in
+                ("sun", "nadir", "albedo", "earth_temperature_K")}}
+        for number, (candidate, origin) in enumerate(candidates):
+            fresh = ~removed[bad, candidate]
+            for earlier, source in candidates[:number]:
+                fresh &= (candidate != earlier) | (source is not origin)
+            rows = np.flatnonzero(fresh)
+            if rows.size == 0:
+                continue
+            left_out = removed[bad[rows]].copy()
+            left_out[np.arange(rows.size), candidate[rows]] = True
+            if origin is None:  # an EPD under suspicion starts from the BPWs' Sun, a BPW from the EPDs',
+                kind = candidate[rows] // faces  # a thermopile from the robust nadir
+                begin = _rows(start, rows)
+                for k, seen in ((0, suns[1]), (1, suns[0]), (2, robust)):
+                    begin = _where(kind == k, _rows(seen, rows), begin)
+            else:
+                begin = _rows(origin, rows)
+            scene, *rest = _group_fit(begin, observed[bad[rows]], whitening(bad[rows], left_out, begin), model,
+                                      electronics, free, iterations, True, sensors=told,
+                                      dropped=left_out.sum(axis=-1))
+            if tolerances is not None:  # the covariance again at that fit (it was taken where the fault led)
+                derivatives = likelihood.hardware_derivatives(scene, model, electronics, told, tolerances)
+                again = likelihood.consider_whitening(sigma[bad[rows]], derivatives, tolerances, told, left_out)
+                scene, *rest = _group_fit(scene, observed[bad[rows]], again, model, electronics, free, iterations,
+                                          True, sensors=told, dropped=left_out.sum(axis=-1))
+            better = rest[0] - rest[1] < best["excess"][rows]
+            chosen = rows[better]
+            best["excess"][chosen] = (rest[0] - rest[1])[better]
+            best["left_out"][chosen] = left_out[better]
+            for store, value in zip(best["rest"], rest):
+                store[chosen] = value[better]
+            for name in best["scene"]:
+                best["scene"][name][chosen] = getattr(scene, name)[better]
+        removed[bad] = best["left_out"]
+        for name, value in best["scene"].items():
+            fit[name][bad] = value
+        for name, value in zip(("cost", "limit", "sun_sigma", "earth_sigma"), best["rest"]):
+            fit[name][bad] = value
     scene = Scene(sun=fit["sun"], nadir=fit["nadir"], altitude_km=altitude_km, albedo=fit["albedo"],
                   earth_temperature_K=fit["earth_temperature_K"])
     cost = fit["cost"]
@@ -356,5 +498,83 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
            "albedo": np.where(consistent & ~unseen_albedo, scene.albedo, np.nan),
            "earth_temperature_K": np.where(consistent, scene.earth_temperature_K, np.nan)}
     out = {name: value.reshape(shape) for name, value in out.items()}
+    faulty = removed.reshape(shape + (observed.shape[-1],)) if reject_faults else None
     return Estimate(**out, per_detector={"chi2": cost.reshape(shape), "chi2_limit": fit["limit"].reshape(shape)},
-                    method="ml")
+                    method="ml", faulty=faulty)
+
+
+#: The most channels a scene's fit leaves out as faulty (``reject_faults``).
+MAX_FAULTY = 2
+#: Of a scene's channels, those with the largest normalised residuals that are tried as the faulty one.
+FAULT_CANDIDATES = 3
+
+
+def _diagonal_weights(sigma, removed):
+    """Whitening matrices of independent readings with the ``removed`` channels left out, (m, C, C)."""
+    return np.where(removed[..., None, :], 0.0, np.eye(sigma.shape[-1]) / sigma[..., None, :])
+
+
+#: Directions of nadir :func:`_robust_nadir` tries, and the cap on each squared normalised residual.
+ROBUST_NADIRS = 96
+ROBUST_CAP = 100.0
+
+
+def _robust_nadir(scene, observed, spread, model, electronics, sensors, outside):
+    """Each scene with nadir moved to the grid direction that best explains the readings robustly.
+
+    ``ROBUST_NADIRS`` directions (a golden-angle spiral), the Sun and the rest as in ``scene``; the cost
+    sums each channel's squared normalised residual (``spread``: their variances) capped at ``ROBUST_CAP``,
+    so a single faulty channel cannot pull nadir to itself. A Sun the photodiodes see stays outside the
+    Earth's disk (nadir turned away by ``outside`` rad where needed).
+    """
+    i = np.arange(ROBUST_NADIRS) + 0.5
+    z = 1 - 2 * i / ROBUST_NADIRS
+    phi = np.pi * (1 + 5**0.5) * i
+    grid = np.stack([np.sqrt(1 - z**2) * np.cos(phi), np.sqrt(1 - z**2) * np.sin(phi), z], -1)
+    m = scene.sun.shape[0]
+    sun = np.tile(scene.sun, (ROBUST_NADIRS, 1))
+    nadir = _apart(np.repeat(grid, m, axis=0), sun, outside)
+    tiled = Scene._trusted(sun=sun, nadir=nadir, **{name: np.tile(getattr(scene, name), ROBUST_NADIRS)
+                                                    for name in ("altitude_km", "albedo", "earth_temperature_K")})
+    residual = np.tile(observed, (ROBUST_NADIRS, 1)) - likelihood.predicted_measured(tiled, model, electronics,
+                                                                                      sensors=sensors)
+    cost = np.sum(np.minimum(residual**2 / np.tile(spread, (ROBUST_NADIRS, 1)), ROBUST_CAP), axis=-1)
+    best = np.argmin(cost.reshape(ROBUST_NADIRS, m), axis=0)
+    return Scene._trusted(**{**{name: getattr(scene, name) for name in _FIELDS},
+                             "nadir": nadir.reshape(ROBUST_NADIRS, m, 3)[best, np.arange(m)]})
+
+
+def _one_kind_starts(readings, model, assumed, curves):
+    """The vector estimate's Sun and nadir from each kind of photodiode alone, [(sun, nadir)] for EPD, BPW.
+
+    The other kind's readings are replaced by this kind's, scaled by the ratio of their normal-incidence
+    Sun currents: a fault in the other kind then leaves the start alone.
+    """
+    ratio = curves["bpw_sun"][1][0] / curves["epd_sun"][1][0]
+    out = []
+    for epd, bpw in ((readings.epd_A, readings.epd_A * ratio), (readings.bpw_A / ratio, readings.bpw_A)):
+        alone = vector_estimate(Readings(epd_A=epd, bpw_A=bpw, tps_C=readings.tps_C, model=readings.model), model,
+                                **assumed)
+        out.append((alone.sun_vector, alone.earth_vector))
+    return out
+
+
+def _ranked_channels(scene, observed, weights, model, electronics, free, sensors):
+    """Each scene's channels by their normalised residual after the fit, largest first (Baarda's w-test), (m, C).
+
+    With whitened Jacobian A = W J and whitened residuals e = W r, the residuals' own covariance after the
+    fit is C - J (J^T C^-1 J)^-1 J^T; the normalised residual of channel c is (C^-1 r)_c / sqrt(Q_cc) with
+    Q = W^T (I - A A^+) W. Channels already left out (zero columns of W) are never chosen.
+    """
+    base = likelihood.predicted_measured(scene, model, electronics, sensors=sensors)
+    jac = _forward_jacobian(scene, base, model, electronics, free, sensors)
+    a = weights @ jac
+    e = np.einsum("mij,mj->mi", weights, observed - base)
+    projector = np.eye(a.shape[1]) - a @ np.linalg.pinv(a)
+    q = np.swapaxes(weights, -1, -2) @ projector @ weights
+    u = np.einsum("mji,mj->mi", weights, np.einsum("mij,mj->mi", projector, e))
+    diagonal = np.diagonal(q, axis1=-2, axis2=-1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        score = np.where(diagonal > 1e-12 * np.max(diagonal, axis=-1, keepdims=True),
+                         np.abs(u) / np.sqrt(np.abs(diagonal)), -np.inf)
+    return np.argsort(-score, axis=-1, kind="stable")

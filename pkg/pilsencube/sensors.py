@@ -1,0 +1,447 @@
+"""The sensor head as data: every channel's normal, scale factor, offset and response, and its faults.
+
+A :class:`SensorSet` describes the detectors a forward model reads (:func:`pilsencube.simulate`), an
+estimator assumes (:func:`pilsencube.estimate`) and a bound is computed for
+(:func:`pilsencube.evaluate.crlb`). Its channels are stacked as the readings are: the EPD-365 of faces
+1..F, the BPW 21 of faces 1..F, the TPS 230 of faces 1..F (18 for PilsenCUBE; channel ``c`` is kind
+``c // F`` on face ``c % F``). The default ``SensorSet()`` is PilsenCUBE as designed: six faces along
++X, +Y, -X, -Y, +Z, -Z, every detector on its face's normal, scale 1, no offset, the datasheet's
+angular response, no faults; with it every function gives exactly what it gives without a sensor set.
+
+Each channel's output (the photocurrent in A, the thermopile's voltage in V) is
+
+    s_c (1 + alpha_c (T_cube - T_ref)) x_c(n_c, kappa_c) + b_c
+
+with ``x_c`` the detector's signal on the unit normal ``n_c`` whose angular response is the
+datasheet's g(mu) times mu^kappa_c (mu the cosine of incidence: ``kappa`` > 0 narrows the response, < 0
+widens it; for a pure cosine detector g(mu) mu^kappa is Basilisk's cosine-exponent form, cos^(1+kappa)),
+``s_c`` the scale factor (the thermopile's gain for a TPS), ``b_c`` the dark offset (A for the
+photodiodes, V for the thermopiles: their additive output offset), ``alpha_c`` the temperature
+coefficient of responsivity (1/K) and ``T_cube`` the cube's temperature (a per-scene input of
+``simulate``; ``T_ref`` = 298.15 K).
+
+:class:`Tolerances` gives the rms of each error over built cubes, and :meth:`SensorSet.perturbed` draws
+one built cube. Faults (:data:`FAULT_KINDS`) are per channel, as Basilisk's coarse Sun sensor has them.
+
+References
+----------
+Basilisk astrodynamics framework, ``coarseSunSensor`` module (AVS Lab, University of Colorado): the
+Kelly-factor / cosine-exponent angular response and the fault kinds CSSFAULT_OFF, CSSFAULT_STUCK_CURRENT,
+CSSFAULT_STUCK_MAX, CSSFAULT_STUCK_RAND, CSSFAULT_RAND.
+Springmann, J. C. and Cutler, J. W., "On-orbit calibration of photodiodes for attitude determination",
+Journal of Guidance, Control, and Dynamics 37 (6), 2014: RAX-2's photodiode scale factors and
+alignments calibrated in flight (0.5 deg 1-sigma after calibration).
+"""
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+
+import numpy as np
+
+from . import detectors as det
+from .geometry import FACE_NORMALS, as_float_array, as_unit_vectors
+
+#: The detector kinds of a face, in the order their channels are stacked.
+CHANNEL_KINDS = ("epd", "bpw", "tps")
+#: Fault kinds (Basilisk's coarse Sun sensor): ``"off"`` reads as no signal; ``"stuck_current"`` holds the
+#: reading of the batch's first scene (the batch read as a time series, in C order); ``"stuck_max"`` reads
+#: full scale; ``"stuck_random"`` reads one value drawn uniformly between zero signal and full scale and
+#: holds it; ``"random"`` reads a new such value in every scene. ``""``: healthy.
+FAULT_KINDS = ("off", "stuck_current", "stuck_max", "stuck_random", "random")
+#: The temperature the scale factors and the temperature coefficients refer to, K (the TPS's calibration).
+REFERENCE_TEMPERATURE_K = 298.15
+
+
+def _tangent_basis(n):
+    """Two unit vectors perpendicular to each unit vector ``n`` (..., 3) and to each other, (..., 2, 3)."""
+    n = np.asarray(n, dtype=float)
+    axis = np.eye(3)[np.argmin(np.abs(n), axis=-1)]
+    e1 = np.cross(n, axis)
+    e1 /= np.linalg.norm(e1, axis=-1, keepdims=True)
+    return np.stack([e1, np.cross(n, e1)], axis=-2)
+
+
+def tilted(normals, tilt_rad):
+    """Unit normals ``normals`` (..., 3) moved by ``tilt_rad`` (..., 2) in their own tangent planes, rad.
+
+    The tangent plane's basis is :func:`_tangent_basis` of each normal: a tilt (t1, t2) turns the normal
+    by sqrt(t1^2 + t2^2) (to first order) towards t1 e1 + t2 e2.
+    """
+    normals = np.asarray(normals, dtype=float)
+    basis = _tangent_basis(normals)
+    moved = normals + np.einsum("...k,...kj->...j", np.asarray(tilt_rad, dtype=float), basis)
+    return moved / np.linalg.norm(moved, axis=-1, keepdims=True)
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    """How far a built cube's sensors may be from the design: the rms of each error over built cubes.
+
+    Used to draw built cubes (:meth:`SensorSet.perturbed`), by the maximum-likelihood estimator to carry
+    the hardware's uncertainty into the readings' covariance (``estimate(..., tolerances=...)``), by the
+    hybrid Cramér-Rao bound (``crlb(..., tolerances=...)``) and as the prior of the in-flight calibration
+    (:func:`pilsencube.calibration.calibrate`). Every error is Gaussian, zero mean, independent between
+    channels (the alignment: between faces). Set a field to 0 for an error that is not there.
+
+    Parameters
+    ----------
+    gain : float, default 0.02
+        Rms relative scale-factor error of each photodiode channel (EPD and BPW of every face drawn
+        independently). Judgement: photodiodes of one type and lot differ by several per cent in
+        responsivity (the datasheets give a typical value only; the BPW 21's photocurrent is specified
+        as typical 5.5, minimum 4.5 uA at 1000 lx), a ground calibration of each channel against a lamp
+        leaves ~1-2 %; RAX-2's flight calibration moved its scale factors by several per cent
+        (Springmann & Cutler 2014).
+    alignment_deg : float, default 0.5
+        Rms tilt of each face's normal along each of the two axes of its tangent plane, deg (the rms tilt
+        angle is sqrt(2) times this); a face's three detectors tilt together, faces independently.
+        Judgement (mounting practice): a detector soldered on a side panel's board sits within a few
+        tenths of a degree of the panel, the panel within a few tenths of the structure.
+    tps_offset_V : float, default 12.6e-6
+        Rms additive output offset of each thermopile, V. The default is 0.5 K for an object at 25 deg C
+        (the calibrated curve's 25.3 uV/K there, :func:`pilsencube.detectors.tps_output_for_temperature_V`):
+        the TPS 230's thermistor reference and the amplifier's input offset after trimming (judgement).
+    tps_gain : float, default 0.03
+        Rms relative gain error of each thermopile: the spread of the TPS 230's responsivity
+        (datasheet: typical 42 V/W with no tolerance printed; 3 % is a judgement).
+    dark_A : float, default 0.0
+        Rms dark offset of each photodiode channel, A. A photodiode held at zero bias by the proposed
+        transimpedance stage has no dark current; the amplifier's offset is removed with the dark
+        reading of eclipse. Zero by default; set it for another circuit.
+    exponent : float, default 0.0
+        Rms of each channel's angular-response exponent deviation ``kappa`` (response g(mu) mu^kappa).
+        Zero by default: the datasheet curves are the model; a detector behind a window or a
+        baffle deviates (Basilisk's CSS model carries the same freedom as its cosine exponent / Kelly
+        factor).
+    tempco_per_K : float, default 0.0
+        Rms of each channel's temperature coefficient of responsivity, 1/K (nominal 0). Silicon
+        photodiodes change by roughly +-0.1 %/K in the visible; it matters only when ``simulate`` is told a
+        cube temperature other than the reference.
+    """
+
+    gain: float = 0.02
+    alignment_deg: float = 0.5
+    tps_offset_V: float = 12.6e-6
+    tps_gain: float = 0.03
+    dark_A: float = 0.0
+    exponent: float = 0.0
+    tempco_per_K: float = 0.0
+
+    def __post_init__(self):
+        for name in ("gain", "alignment_deg", "tps_offset_V", "tps_gain", "dark_A", "exponent", "tempco_per_K"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
+                raise ValueError(f"Tolerances.{name} must be a number, got {type(value).__name__}")
+            if not (np.isfinite(value) and value >= 0):
+                raise ValueError(f"Tolerances.{name} must be finite and >= 0, got {value!r}")
+            object.__setattr__(self, name, float(value))
+
+    @classmethod
+    def none(cls):
+        """No error at all: every field 0 (a start for ``dataclasses.replace``, or ``Tolerances.only``)."""
+        return cls(gain=0.0, alignment_deg=0.0, tps_offset_V=0.0, tps_gain=0.0)
+
+    @classmethod
+    def only(cls, **values):
+        """The errors named, every other field 0: ``Tolerances.only(gain=0.02, alignment_deg=1.0)``."""
+        return replace(cls.none(), **values)
+
+
+def _channel_array(value, n, name, default):
+    if value is None:
+        out = np.full(n, float(default))
+    else:
+        out = np.array(np.broadcast_to(as_float_array(value, name), (n,)), dtype=float)
+        if not np.all(np.isfinite(out)):
+            raise ValueError(f"{name} must be finite")
+    out.setflags(write=False)
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class SensorSet:
+    """The detectors of a sensor head: per channel its normal, scale, offset, response and fault.
+
+    Parameters
+    ----------
+    mounting : array_like, shape (F, 3), default PilsenCUBE's six faces
+        The faces' design normals (normalised here): where each face's EPD, BPW and TPS are meant to look.
+    normals : array_like, shape (3F, 3), optional
+        Each channel's actual unit normal (a misaligned detector); default: its face's design normal.
+    scale : array_like, shape (3F,), default 1
+        Scale factor of each channel (a photodiode's responsivity relative to the datasheet's; the
+        thermopile's gain), dimensionless.
+    offset : array_like, shape (3F,), default 0
+        Additive output offset: A for the photodiode channels (dark offset), V for the thermopiles.
+    exponent : array_like, shape (3F,), default 0
+        Angular-response deviation kappa: the response is the datasheet's g(mu) times mu^kappa.
+    tempco_per_K : array_like, shape (3F,), default 0
+        Temperature coefficient of responsivity, 1/K, about :data:`REFERENCE_TEMPERATURE_K`.
+    faults : sequence of str, length 3F, default all ``""``
+        Each channel's fault, one of :data:`FAULT_KINDS` or ``""`` (healthy); see :meth:`with_faults`.
+
+    Notes
+    -----
+    Arrays are read-only copies. A SensorSet is compared by identity (``eq=False``); use
+    :attr:`is_nominal` to ask whether it is PilsenCUBE as designed.
+    """
+
+    mounting: np.ndarray = field(default_factory=lambda: FACE_NORMALS)
+    normals: np.ndarray | None = None
+    scale: np.ndarray | None = None
+    offset: np.ndarray | None = None
+    exponent: np.ndarray | None = None
+    tempco_per_K: np.ndarray | None = None
+    faults: tuple = ()
+
+    def __post_init__(self):
+        mounting = as_unit_vectors(self.mounting, "mounting")
+        if mounting.ndim != 2 or mounting.shape[0] < 1:
+            raise ValueError(f"mounting must have shape (F, 3) with F >= 1 faces, got {mounting.shape}")
+        mounting = np.array(mounting)
+        mounting.setflags(write=False)
+        object.__setattr__(self, "mounting", mounting)
+        n = 3 * mounting.shape[0]
+        if self.normals is None:
+            normals = np.tile(mounting, (3, 1))
+        else:
+            normals = np.array(as_unit_vectors(self.normals, "normals"))
+            if normals.shape != (n, 3):
+                raise ValueError(f"normals must have shape ({n}, 3) for {n // 3} faces, got {normals.shape}")
+        normals.setflags(write=False)
+        object.__setattr__(self, "normals", normals)
+        for name, default in (("scale", 1.0), ("offset", 0.0), ("exponent", 0.0), ("tempco_per_K", 0.0)):
+            object.__setattr__(self, name, _channel_array(getattr(self, name), n, name, default))
+        faults = tuple(self.faults) if self.faults else ("",) * n
+        if len(faults) != n or any(f not in ("",) + FAULT_KINDS for f in faults):
+            raise ValueError(f"faults must be {n} entries, each '' or one of {FAULT_KINDS}, got {self.faults!r}")
+        object.__setattr__(self, "faults", faults)
+
+    @classmethod
+    def from_normals(cls, normals, **channels):
+        """A sensor head of one's own: a face (EPD, BPW and TPS) along each of ``normals`` (F, 3).
+
+        ``channels``: the per-channel fields of the class (``scale``, ``offset``, ...), optional.
+        """
+        return cls(mounting=normals, **channels)
+
+    @property
+    def n_faces(self):
+        return self.mounting.shape[0]
+
+    @property
+    def n_channels(self):
+        return 3 * self.n_faces
+
+    @property
+    def channel_names(self):
+        """``("epd1", ..., "epdF", "bpw1", ..., "tpsF")``: the channels in stacked order (faces from 1)."""
+        return tuple(f"{kind}{face + 1}" for kind in CHANNEL_KINDS for face in range(self.n_faces))
+
+    def channel_index(self, channel):
+        """The stacked index of a channel given by name (``"bpw3"``) or index."""
+        if isinstance(channel, str):
+            if channel not in self.channel_names:
+                raise ValueError(f"no channel {channel!r}: the channels are {self.channel_names}")
+            return self.channel_names.index(channel)
+        index = int(channel)
+        if index != channel or not 0 <= index < self.n_channels:
+            raise ValueError(f"channel index must be a whole number in 0..{self.n_channels - 1}, got {channel!r}")
+        return index
+
+    @property
+    def face_of_channel(self):
+        """The face (0-based) of each channel, (3F,)."""
+        return np.tile(np.arange(self.n_faces), 3)
+
+    @property
+    def is_pilsencube_geometry(self):
+        """True when the faces are PilsenCUBE's six, along +X, +Y, -X, -Y, +Z, -Z (the detectors may tilt)."""
+        return self.mounting.shape == (6, 3) and bool(np.allclose(self.mounting, FACE_NORMALS, atol=1e-9))
+
+    @cached_property
+    def is_nominal(self):
+        """True for PilsenCUBE as designed: the default ``SensorSet()`` (every channel as the datasheet has it)."""
+        return (self.is_pilsencube_geometry and bool(np.array_equal(self.mounting, FACE_NORMALS))
+                and bool(np.array_equal(self.normals, np.tile(FACE_NORMALS, (3, 1))))
+                and not np.any(self.scale != 1.0) and not np.any(self.offset) and not np.any(self.exponent)
+                and not np.any(self.tempco_per_K) and not any(self.faults))
+
+    @property
+    def has_faults(self):
+        return any(self.faults)
+
+    def require_pilsencube(self, what):
+        """Raise a ValueError unless the faces are PilsenCUBE's six along +-X, +-Y, +-Z."""
+        if not self.is_pilsencube_geometry:
+            raise ValueError(f"{what} needs PilsenCUBE's six faces along +X, +Y, -X, -Y, +Z, -Z; this sensor set "
+                             f"has {self.n_faces} faces along {np.round(self.mounting, 3).tolist()}")
+
+    def replace(self, **changes):
+        """A copy with some fields changed (``dataclasses.replace``)."""
+        return replace(self, **changes)
+
+    def with_faults(self, faults):
+        """A copy with faults: ``{channel: kind}``, channel a name (``"bpw3"``) or stacked index.
+
+        Kinds are :data:`FAULT_KINDS`; ``""`` heals a channel. Faults act in :func:`pilsencube.simulate` on the
+        readings as delivered (after the electronics and their noise, like Basilisk's CSS faults on its
+        output): see :data:`FAULT_KINDS`.
+        """
+        new = list(self.faults)
+        for channel, kind in dict(faults).items():
+            if kind not in ("",) + FAULT_KINDS:
+                raise ValueError(f"fault kind must be one of {FAULT_KINDS} or '', got {kind!r}")
+            new[self.channel_index(channel)] = kind
+        return replace(self, faults=tuple(new))
+
+    def healthy(self):
+        """The same hardware without its faults."""
+        return replace(self, faults=())
+
+    def perturbed(self, tolerances, rng):
+        """A cube as built: this design with errors drawn from ``tolerances``.
+
+        Each face's detectors tilt together (one tilt per face, both tangent axes with rms
+        ``alignment_deg``, faces independent); every photodiode channel gets its own relative scale error
+        (``gain``) and dark offset (``dark_A``), every thermopile its gain (``tps_gain``) and output offset
+        (``tps_offset_V``); every channel its response exponent (``exponent``) and temperature coefficient
+        (``tempco_per_K``). Errors add to the present values; faults are kept.
+
+        Parameters
+        ----------
+        tolerances : Tolerances
+        rng : numpy.random.Generator
+
+        Returns
+        -------
+        SensorSet
+        """
+        if not isinstance(tolerances, Tolerances):
+            raise ValueError(f"tolerances must be a pilsencube.sensors.Tolerances, got {type(tolerances).__name__}")
+        if not isinstance(rng, np.random.Generator):
+            raise ValueError("rng must be a numpy.random.Generator (numpy.random.default_rng(seed))")
+        f, n = self.n_faces, self.n_channels
+        photo = np.arange(n) < 2 * f
+        tilt = np.radians(tolerances.alignment_deg) * rng.standard_normal((f, 2))
+        normals = tilted(self.normals, tilt[self.face_of_channel])
+        gain_sigma = np.where(photo, tolerances.gain, tolerances.tps_gain)
+        scale = self.scale * (1.0 + gain_sigma * rng.standard_normal(n))
+        offset = self.offset + np.where(photo, tolerances.dark_A, tolerances.tps_offset_V) * rng.standard_normal(n)
+        exponent = self.exponent + tolerances.exponent * rng.standard_normal(n)
+        tempco = self.tempco_per_K + tolerances.tempco_per_K * rng.standard_normal(n)
+        return replace(self, normals=normals, scale=scale, offset=offset, exponent=exponent, tempco_per_K=tempco)
+
+    def moved(self, normal_tilt_rad=None, scale=None, offset=None, exponent=None):
+        """A copy with every channel changed by the given amounts (an estimator's or a calibration's step).
+
+        ``normal_tilt_rad`` (3F, 2): each channel's normal moved in its own tangent plane
+        (:func:`tilted`); ``scale`` (3F,): relative change (the new scale is scale * (1 + value));
+        ``offset``, ``exponent`` (3F,): added.
+        """
+        changes = {}
+        if normal_tilt_rad is not None:
+            changes["normals"] = tilted(self.normals, normal_tilt_rad)
+        if scale is not None:
+            changes["scale"] = self.scale * (1.0 + np.asarray(scale, dtype=float))
+        if offset is not None:
+            changes["offset"] = self.offset + offset
+        if exponent is not None:
+            changes["exponent"] = self.exponent + exponent
+        return replace(self, **changes)
+
+    def response_table(self, size):
+        """Each channel's angular response on ``size + 1`` cosines in [0, 1], float32, (size + 1, 3F).
+
+        The detector's datasheet response g(mu) times mu^kappa; 0 at mu = 0. Cached per size.
+        """
+        cache = self._tables
+        if size not in cache:
+            mu = np.linspace(0.0, 1.0, size + 1)
+            kinds = [det.DETECTORS[k].angular_response(mu) for k in CHANNEL_KINDS]
+            with np.errstate(divide="ignore"):
+                log_mu = np.log(mu)
+            columns = [kinds[c // self.n_faces] * (np.exp(self.exponent[c] * log_mu) if self.exponent[c] else 1.0)
+                       for c in range(self.n_channels)]
+            table = np.stack(columns, axis=-1)
+            table[0] = 0.0
+            table = table.astype(np.float32)
+            table.setflags(write=False)
+            cache[size] = table
+        return cache[size]
+
+    @cached_property
+    def _tables(self):
+        return {}
+
+    def angular_response(self, cos_incidence):
+        """Each channel's response to a collimated beam, (..., 3F) from cosines (..., 3F); 0 behind the face."""
+        mu = np.asarray(cos_incidence, dtype=float)
+        f = self.n_faces
+        out = np.concatenate([det.DETECTORS[k].angular_response(mu[..., i * f:(i + 1) * f])
+                              for i, k in enumerate(CHANNEL_KINDS)], axis=-1)
+        if np.any(self.exponent):
+            with np.errstate(divide="ignore", invalid="ignore"):
+                out = out * np.where(mu > 0, np.power(np.clip(mu, 1e-300, None), self.exponent), 0.0)
+        return np.where(mu > 0, out, 0.0)
+
+    def apply(self, signals, cube_temperature_K=None):
+        """The channels' outputs from their signals on their normals: scale, temperature, offset.
+
+        ``signals`` (..., 3F): photocurrents (A) and thermopile outputs (V) the detectors make on their
+        actual normals with their actual responses. ``cube_temperature_K`` (...): the cube's temperature;
+        ``None`` the reference (no temperature effect).
+        """
+        factor = self.scale
+        if cube_temperature_K is not None and np.any(self.tempco_per_K):
+            dt = np.asarray(cube_temperature_K, dtype=float)[..., None] - REFERENCE_TEMPERATURE_K
+            factor = factor * (1.0 + self.tempco_per_K * dt)
+        return factor * signals + self.offset
+
+
+#: PilsenCUBE as designed (what every function assumes when given no sensor set).
+NOMINAL = SensorSet()
+
+
+def as_sensor_set(sensors, name="sensors"):
+    """``sensors`` checked: a SensorSet, or None for :data:`NOMINAL`."""
+    if sensors is None:
+        return NOMINAL
+    if not isinstance(sensors, SensorSet):
+        raise ValueError(f"{name} must be None or a pilsencube.sensors.SensorSet, got {type(sensors).__name__}")
+    return sensors
+
+
+def hardware_covariance(derivatives, tolerances, sensors):
+    """The readings' covariance from the hardware's uncertainty, J_c P J_c^T, (..., 3F, 3F).
+
+    Parameters
+    ----------
+    derivatives : dict of ndarray, each (..., 3F)
+        Each channel's reading's derivative with respect to its own parameter: ``"scale"`` (per unit of
+        relative scale), ``"offset"`` (per A or V), ``"exponent"``, and ``"tilt"`` (..., 2, 3F) with
+        respect to its face's tilt along the two tangent axes (rad). Missing keys count as zero.
+    tolerances : Tolerances
+    sensors : SensorSet
+        Which channels are photodiodes and which face each is on.
+
+    Returns
+    -------
+    ndarray
+        The consider covariance's hardware part; add the noise's diagonal R for the readings' covariance.
+    """
+    f, n = sensors.n_faces, sensors.n_channels
+    photo = np.arange(n) < 2 * f
+    diagonal = 0.0
+    if "scale" in derivatives:
+        diagonal = diagonal + (np.where(photo, tolerances.gain, tolerances.tps_gain) * derivatives["scale"]) ** 2
+    if "offset" in derivatives:
+        diagonal = diagonal + (np.where(photo, tolerances.dark_A, tolerances.tps_offset_V) * derivatives["offset"]) ** 2
+    if "exponent" in derivatives:
+        diagonal = diagonal + (tolerances.exponent * derivatives["exponent"]) ** 2
+    cov = np.asarray(diagonal)[..., :, None] * np.eye(n)
+    if "tilt" in derivatives and tolerances.alignment_deg > 0:
+        tilt = derivatives["tilt"]  # (..., 2, 3F)
+        same_face = sensors.face_of_channel[:, None] == sensors.face_of_channel[None, :]
+        outer = np.einsum("...ai,...aj->...ij", tilt, tilt)
+        cov = cov + np.radians(tolerances.alignment_deg) ** 2 * outer * same_face
+    return cov

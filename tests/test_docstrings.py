@@ -19,6 +19,7 @@ COMPLETE: set[str] = {
     "pilsencube.noise",
     "pilsencube.orbit_plots",
     "pilsencube.quantize",
+    "pilsencube.reproduce",
     "pilsencube.spectra",
 }
 

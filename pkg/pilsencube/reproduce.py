@@ -66,20 +66,30 @@ class Record:
     Attributes
     ----------
     name : str
-        ``<thesis source>/<what>``, e.g. ``C.1/EPD sun/40``.
+        ``<thesis source>/<what>``, e.g. ``C.1/EPD sun/40``; the prefix names its group (:data:`GROUPS`).
     thesis : float
-        The number as printed (in the record's SI ``unit``).
+        The number as printed, in the record's SI ``unit``.
     value : float
-        The package's value; NaN where the thesis does not print the inputs it needs (the note says).
+        The package's value, same unit; NaN where the thesis does not print the inputs it needs (the
+        note says).
     unit : str
+        SI unit of ``thesis`` and ``value`` (``"A"``, ``"V"``, ``"degC"``, ``"deg"``, ``"1"`` for a
+        fraction, ...).
     rel_error : float
-        ``(value - thesis) / |thesis|``.
+        ``(value - thesis) / abs(thesis)``, dimensionless.
     note : str
         Why this record differs (or what it shows), ending with the erratum: ``see erratum E<n>``.
     source : str
         Where the thesis prints the number (section, table or script, and the seed's line).
     agrees : bool
         Within the record's tolerance (5 % unless the print's precision says otherwise).
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import Record
+    >>> r = Record("C.1/EPD sun/0", thesis=6.18e-6, value=6.25e-6, unit="A", rel_error=0.0113)
+    >>> r.agrees, f"{r.rel_error:+.1%}"
+    (True, '+1.1%')
     """
 
     name: str
@@ -92,11 +102,46 @@ class Record:
     agrees: bool = True
 
     def as_dict(self):
+        """The record as a plain dict (field name -> value), e.g. for a table or JSON.
+
+        Returns
+        -------
+        dict
+            ``name``, ``thesis``, ``value``, ``unit``, ``rel_error``, ``note``, ``source``, ``agrees``.
+
+        Examples
+        --------
+        >>> from pilsencube.reproduce import Record
+        >>> Record("C.1/EPD sun/0", 6.18e-6, 6.25e-6, "A", 0.0113).as_dict()["unit"]
+        'A'
+        """
         return asdict(self)
 
 
 def group_of(name):
-    """The thesis source a record name belongs to (a :data:`GROUPS` value)."""
+    """The thesis source a record name belongs to (a :data:`GROUPS` value).
+
+    Parameters
+    ----------
+    name : str
+        A record's name, ``<thesis source>/<what>``.
+
+    Returns
+    -------
+    str
+        The title of the first :data:`GROUPS` prefix the name starts with.
+
+    Raises
+    ------
+    ValueError
+        If no prefix of :data:`GROUPS` matches.
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import group_of
+    >>> group_of("C.1/EPD sun/40")
+    'Table C.1: photocurrents'
+    """
     for prefix, title in GROUPS.items():
         if name.startswith(prefix):
             return title
@@ -130,7 +175,25 @@ def _record(name, thesis, value, unit, source, note="", *, rtol=None, atol=0.0, 
 # ---------------------------------------------------------------- chapter 2
 
 def solar_band_shares():
-    """Shares of the AM0 spectrum below, within and above ch. 2's visible band (400-750 nm), fractions."""
+    """Shares of the AM0 spectrum below, within and above ch. 2's visible band (400-750 nm), fractions.
+
+    Returns
+    -------
+    dict of str -> float
+        ``"UV"`` (below 400 nm), ``"visible"`` (400-750 nm) and ``"IR"`` (above 750 nm): each band's part
+        of the integrated AM0 irradiance (:func:`pilsencube.spectra.am0_spectrum`), dimensionless,
+        summing to 1.
+
+    References
+    ----------
+    Karel 2013, ch. 2: "roughly 10 % UV, 40 % visible, 50 % IR"; the spectrum is ASTM G173-03's AM0.
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import solar_band_shares
+    >>> {band: f"{share:.1%}" for band, share in solar_band_shares().items()}
+    {'UV': '7.7%', 'visible': '43.8%', 'IR': '48.4%'}
+    """
     wavelength, irradiance = am0_spectrum()
     lo, hi = td.VISIBLE_BAND_M
     total = integrate_spectrum(wavelength, irradiance)
@@ -139,12 +202,57 @@ def solar_band_shares():
 
 
 def sun_effective_temperature_K(solar_constant_W_m2=td.CH2["solar constant"][0]):
-    """Stefan-Boltzmann on the solar constant: sigma T^4 (R_sun / AU)^2 = S, K."""
+    """The Sun's effective temperature from the solar constant by Stefan-Boltzmann, K.
+
+    Solves sigma T^4 (R_sun / AU)^2 = S for T.
+
+    Parameters
+    ----------
+    solar_constant_W_m2 : float
+        Irradiance at 1 AU, W/m² (default the thesis's 1366 W/m²).
+
+    Returns
+    -------
+    float
+        Effective temperature of the photosphere, K.
+
+    References
+    ----------
+    Karel 2013, ch. 2 (about 5800 K; sec. 5.2: 5780 K).
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import sun_effective_temperature_K
+    >>> round(sun_effective_temperature_K()), round(sun_effective_temperature_K(1361.0))  # K
+    (5777, 5772)
+    """
     unit_exitance = stefan_boltzmann_exitance(1.0)
     return float((solar_constant_W_m2 * (ASTRONOMICAL_UNIT_M / SUN_RADIUS_M) ** 2 / unit_exitance) ** 0.25)
 
 
 def chapter2_records():
+    """Chapter 2's numbers (the Sun and the Earth as sources) next to the package's.
+
+    The Sun's effective temperature, the solar constant, the UV/visible/IR split of sunlight, the Wien
+    peaks of the Sun and the Earth, the Earth's mean temperature, the Sun-Earth distance, and the two
+    numbers the package does not model (NaN values with a note).
+
+    Returns
+    -------
+    list of Record
+        Names ``ch2/<what>``; values in SI units (K, W/m2, m, fractions).
+
+    References
+    ----------
+    Karel 2013, ch. 2.
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import chapter2_records
+    >>> solar = next(r for r in chapter2_records() if r.name == "ch2/solar constant")
+    >>> solar.thesis, round(solar.value), solar.unit
+    (1366.0, 1361, 'W/m2')
+    """
     c = td.CH2
     shares = solar_band_shares()
     t_sun = sun_effective_temperature_K()
@@ -188,6 +296,26 @@ def chapter2_records():
 # ---------------------------------------------------------------- appendix B.1 and section 3.2
 
 def detector_records():
+    """Appendix B.1's TPS 230 output table and sec. 3.2's detector areas next to the package's.
+
+    Returns
+    -------
+    list of Record
+        ``B.1/TPS 230 output/<T> degC``: the datasheet's output (V) at each object temperature against the
+        radiometric model (:func:`pilsencube.detectors.tps_output_for_temperature_V`), agreeing within 5 %
+        or 0.005 mV; ``sec3.2/EPD active area`` and ``sec3.2/BPW active area``, m2.
+
+    References
+    ----------
+    Karel 2013, appendix B.1 (the TPS 230 datasheet's table) and sec. 3.2.
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import detector_records
+    >>> bpw = next(r for r in detector_records() if r.name == "sec3.2/BPW active area")
+    >>> round(bpw.thesis * 1e6, 2), round(bpw.value * 1e6, 2)  # mm2
+    (7.5, 7.34)
+    """
     records = []
     output = det.tps_output_for_temperature_V(td.TPS230_TABLE_OBJECT_C)
     for t_obj, printed, value in zip(td.TPS230_TABLE_OBJECT_C, td.TPS230_TABLE_OUTPUT_V, output):
@@ -216,10 +344,29 @@ def c1_physical_currents_A(angle_deg=td.C1_ANGLE_DEG, altitude_km=ALTITUDE_KM):
     and its ``"albedo"`` source for the albedo columns (nadir at that angle, the Sun at the zenith of
     the point below the cube: the thesis's fully lit Earth).
 
+    Parameters
+    ----------
+    angle_deg : array_like, shape (K,)
+        Angles of incidence from face 1's normal, deg (default Table C.1's 0, 5, ..., 90).
+    altitude_km : float
+        Altitude of the albedo case, km (default :data:`ALTITUDE_KM`, 600 km).
+
     Returns
     -------
     dict
-        ``(detector, source) -> ndarray`` of currents, one per angle, A.
+        ``(detector, source) -> ndarray`` of shape (K,): currents, one per angle, A; detector ``"EPD"``
+        or ``"BPW"``, source ``"sun"`` or ``"albedo"``.
+
+    References
+    ----------
+    Karel 2013, Table C.1 and eqs. (3.1)-(3.2) (the thesis's Sun and albedo currents).
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import c1_physical_currents_A
+    >>> currents = c1_physical_currents_A([0.0, 40.0])
+    >>> [round(float(i) * 1e3, 3) for i in currents[("BPW", "sun")]]  # mA; Table C.1: 1.17 at 0 deg
+    [1.144, 0.821]
     """
     sun_case = face_sweep(angle_deg, "sun", altitude_km=altitude_km)
     albedo_case = face_sweep(angle_deg, "albedo", altitude_km=altitude_km)
@@ -231,12 +378,30 @@ def c1_physical_currents_A(angle_deg=td.C1_ANGLE_DEG, altitude_km=ALTITUDE_KM):
 def c1_sun_column_on_tps_curve(detector):
     """Table C.1's Sun column against the TPS 230's angular curve: the pattern the column follows.
 
+    Parameters
+    ----------
+    detector : {"EPD", "BPW"}
+        Whose Sun column of Table C.1.
+
     Returns
     -------
     dict
         ``face_on_A``: the median of column / s_TPS(angle) over 0-85 deg (the unrounded 0 deg current
-        the column scales), ``predicted_A``: that times s_TPS at 0, 5, ..., 90 deg, ``ratio``: printed /
-        predicted per row.
+        the column scales), A; ``predicted_A``: that times s_TPS at 0, 5, ..., 90 deg, ndarray of shape
+        (19,), A; ``ratio``: printed / predicted per row, shape (19,), dimensionless (NaN where the
+        prediction is 0).
+
+    References
+    ----------
+    Karel 2013, Table C.1 and scripts D.2-D.4 (the TPS sensitivity curve); script D.6.4 (``kvabpwsun``
+    keeps the pattern's 0.898 mA at 30 deg where Table C.1 prints 0.868 mA).
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import c1_sun_column_on_tps_curve
+    >>> bpw = c1_sun_column_on_tps_curve("BPW")
+    >>> round(bpw["face_on_A"] * 1e3, 3), round(float(bpw["predicted_A"][6]) * 1e3, 3)  # mA at 0 and 30 deg
+    (1.166, 0.898)
     """
     column = td.C1_CURRENT_A[(detector, "sun")]
     s = det.thesis_tps_sensitivity(td.C1_ANGLE_DEG)
@@ -248,9 +413,34 @@ def c1_sun_column_on_tps_curve(detector):
 
 
 def face_on_mean_sensitivity(half_angle_deg, altitude_km=ALTITUDE_KM):
-    """Eq. (3.2)'s S_mean for a face looking straight down: (1/pi) * integral over the Earth's cap of a
-    cos^n response with 0.5 at ``half_angle_deg`` (a uniformly bright cap; 1 for the whole hemisphere
-    seen with a cosine response)."""
+    """Eq. (3.2)'s S_mean for a face looking straight down at the Earth, dimensionless.
+
+    (1/pi) times the integral over the Earth's cap of a cos^n response with 0.5 at ``half_angle_deg``
+    (a uniformly bright cap; 1 for the whole hemisphere seen with a cosine response).
+
+    Parameters
+    ----------
+    half_angle_deg : float
+        Angle of incidence at which the response has fallen to 0.5, deg
+        (:func:`pilsencube.detectors.cosine_power_response`).
+    altitude_km : float
+        Altitude, km (the cap's angular radius, :func:`pilsencube.earth.angular_radius_deg`).
+
+    Returns
+    -------
+    float
+        The mean relative sensitivity over the Earth, 0...1.
+
+    References
+    ----------
+    Karel 2013, eq. (3.2): I_ALBEDO = S_mean(phi) A 0.3 sum E S d(lambda).
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import face_on_mean_sensitivity
+    >>> round(face_on_mean_sensitivity(50.0), 3), round(face_on_mean_sensitivity(50.0, altitude_km=400.0), 3)
+    (0.702, 0.73)
+    """
     rho = np.radians(angular_radius_deg(altitude_km))
     theta = np.linspace(0.0, rho, 4001)
     g = det.cosine_power_response(half_angle_deg)(np.cos(theta))
@@ -258,18 +448,80 @@ def face_on_mean_sensitivity(half_angle_deg, altitude_km=ALTITUDE_KM):
 
 
 def half_angle_for_mean_sensitivity(mean_sensitivity, altitude_km=ALTITUDE_KM):
-    """The cos^n half-sensitivity angle whose :func:`face_on_mean_sensitivity` is ``mean_sensitivity``, deg."""
+    """The cos^n half-sensitivity angle whose :func:`face_on_mean_sensitivity` is ``mean_sensitivity``, deg.
+
+    Interpolated on a grid of half angles 10...80 deg in 0.25 deg steps.
+
+    Parameters
+    ----------
+    mean_sensitivity : float
+        S_mean of a face looking straight down, dimensionless.
+    altitude_km : float
+        Altitude, km.
+
+    Returns
+    -------
+    float
+        Half-sensitivity angle, deg.
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import half_angle_for_mean_sensitivity
+    >>> round(half_angle_for_mean_sensitivity(0.5825), 1)  # Table C.1's EPD ratio: a narrower response
+    42.7
+    """
     grid = np.arange(10.0, 80.01, 0.25)
     values = np.array([face_on_mean_sensitivity(h, altitude_km) for h in grid])
     return float(np.interp(mean_sensitivity, values, grid))
 
 
 def c1_face_on_mean_sensitivity(detector):
-    """S_mean(0) that Table C.1 implies: face-on albedo current / (0.3 x the face-on Sun current)."""
+    """S_mean(0) that Table C.1 implies: face-on albedo current / (0.3 x the face-on Sun current).
+
+    Parameters
+    ----------
+    detector : {"EPD", "BPW"}
+        Whose columns of Table C.1.
+
+    Returns
+    -------
+    float
+        The implied mean relative sensitivity over the Earth, dimensionless.
+
+    References
+    ----------
+    Karel 2013, eq. (3.2) and Table C.1.
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import c1_face_on_mean_sensitivity
+    >>> round(c1_face_on_mean_sensitivity("EPD"), 3), round(c1_face_on_mean_sensitivity("BPW"), 3)
+    (0.583, 0.758)
+    """
     return float(td.C1_CURRENT_A[(detector, "albedo")][0] / (td.ALBEDO * td.C1_CURRENT_A[(detector, "sun")][0]))
 
 
 def table_c1_records():
+    """Table C.1's currents next to the physical model's, with notes on the pattern behind each column.
+
+    Returns
+    -------
+    list of Record
+        ``C.1/<EPD|BPW> <sun|albedo>/<angle>`` for the 19 angles 0, 5, ..., 90 deg of each of the four
+        columns (A, against :func:`c1_physical_currents_A`), and the BPW Sun column's 30 deg value against
+        the column's own TPS-curve pattern (:func:`c1_sun_column_on_tps_curve`).
+
+    References
+    ----------
+    Karel 2013, Table C.1 (after Kandimala 2012) and eqs. (3.1)-(3.2).
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import table_c1_records
+    >>> records = table_c1_records()
+    >>> sum(r.name.startswith("C.1/EPD sun/") for r in records), records[0].name, records[0].agrees
+    (19, 'C.1/EPD sun/0', True)
+    """
     records = []
     physical = c1_physical_currents_A()
     units = {"EPD": (1e6, "uA"), "BPW": (1e3, "mA")}
@@ -322,18 +574,77 @@ def table_c1_records():
 # ---------------------------------------------------------------- scripts D.2-D.4 and the quantisers
 
 def d4_earth_fraction():
-    """Script D.4's curve as the Earth's share of the weighted field: f = (H + 273 - 3) / (288 - 3)."""
+    """Script D.4's curve as the Earth's share of the weighted field: f = (H + 273 - 3) / (288 - 3).
+
+    Returns
+    -------
+    angle_deg : ndarray, shape (360,)
+        0, 1, ..., 359 deg (:func:`pilsencube.detectors.script_d4_curve_C`).
+    fraction : ndarray, shape (360,)
+        The share of the TPS's weighted field of view the 288 K Earth fills, dimensionless (the rest is
+        3 K space).
+
+    References
+    ----------
+    Karel 2013, script D.4 and eq. (3.3).
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import d4_earth_fraction
+    >>> angle, fraction = d4_earth_fraction()
+    >>> fraction.shape, round(float(fraction[0]), 4), round(float(fraction[90]), 4)
+    ((360,), 0.9957, 0.2256)
+    """
     angle, curve = det.script_d4_curve_C()
     return angle, (curve + 273.0 - td.SCRIPT_SPACE_K) / (td.D4_EARTH_K - td.SCRIPT_SPACE_K)
 
 
 def d4_kelvin_offset_C():
-    """What D.4's 288 K and 273 (D.2/D.3: 288.15 K and 273.15) shift its curve by: 0.15 (1 - f), deg C."""
+    """What D.4's 288 K and 273 (D.2/D.3: 288.15 K and 273.15) shift its curve by: 0.15 (1 - f), deg C.
+
+    Returns
+    -------
+    angle_deg : ndarray, shape (360,)
+        0, 1, ..., 359 deg.
+    offset_C : ndarray, shape (360,)
+        The shift of the curve, deg C (f from :func:`d4_earth_fraction`).
+
+    References
+    ----------
+    Karel 2013, scripts D.2-D.4.
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import d4_kelvin_offset_C
+    >>> angle, offset = d4_kelvin_offset_C()
+    >>> round(float(offset[0]), 4), round(float(offset[90]), 4)  # deg C
+    (0.0006, 0.1162)
+    """
     angle, fraction = d4_earth_fraction()
     return angle, 0.15 * (1.0 - fraction)
 
 
 def script_records():
+    """Scripts D.2-D.4 and the quantisers of appendix D.6 next to the package's.
+
+    Returns
+    -------
+    list of Record
+        ``D.2/TPS Earth face-on`` and ``D.3/TPS Sun face-on`` (deg C); ``D.6.5/kvatps/<angle>``: the TPS
+        quantiser's thresholds against script D.4's curve (:func:`pilsencube.detectors.script_d4_curve_C`,
+        to the printed 4 decimals); ``D.6/<function>/<angle>``: quantiser values that Table C.1 does not
+        print as the quantisers use them (A, each with its note).
+
+    References
+    ----------
+    Karel 2013, appendices D.2-D.4 and D.6.1-D.6.5.
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import script_records
+    >>> [(r.name, round(r.value, 2)) for r in script_records()[:2]]  # deg C
+    [('D.2/TPS Earth face-on', 13.91), ('D.3/TPS Sun face-on', -234.13)]
+    """
     angles, curve = det.script_d4_curve_C()
     records = [
         _record("D.2/TPS Earth face-on", td.D2_EARTH_FACE_ON_C, det.script_d2_earth_face_on_C(), "degC",
@@ -374,19 +685,83 @@ def script_records():
 # ---------------------------------------------------------------- chapter 4: noise
 
 def tps_slope_V_per_K(temperature_C):
-    """Slope of the TPS 230's calibrated output curve (appendix B.1's table) at ``temperature_C``, V/K."""
+    """Slope of the TPS 230's calibrated output curve (appendix B.1's table) at ``temperature_C``, V/K.
+
+    A central difference over 0.1 K of :func:`pilsencube.detectors.tps_output_for_temperature_V`.
+
+    Parameters
+    ----------
+    temperature_C : float or array_like
+        Object temperature, deg C.
+
+    Returns
+    -------
+    ndarray
+        dV/dT, V/K, the shape of ``temperature_C``.
+
+    References
+    ----------
+    Karel 2013, appendix B.1 and sec. 4.2 (the noise in deg C).
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import tps_slope_V_per_K
+    >>> round(float(tps_slope_V_per_K(13.91)) * 1e6, 1)  # uV/K at the Earth's face-on reading
+    22.4
+    """
     t = np.asarray(temperature_C, dtype=float)
     return (det.tps_output_for_temperature_V(t + 0.05) - det.tps_output_for_temperature_V(t - 0.05)) / 0.1
 
 
 def d4_angle_for_temperature_deg(temperature_C):
-    """The angle (0-90 deg) at which script D.4's curve reads ``temperature_C``, deg."""
+    """The angle (0-90 deg) at which script D.4's curve reads ``temperature_C``, deg.
+
+    Parameters
+    ----------
+    temperature_C : float
+        Apparent TPS temperature, deg C (between the curve's 0 and 90 deg values).
+
+    Returns
+    -------
+    float
+        Angle between the face normal and nadir, deg (interpolated; clipped to 0 or 90 outside).
+
+    References
+    ----------
+    Karel 2013, script D.4 (fig. 5.2).
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import d4_angle_for_temperature_deg
+    >>> round(d4_angle_for_temperature_deg(0.0), 1)  # deg
+    25.1
+    """
     angles, curve = det.script_d4_curve_C()
     return float(np.interp(-temperature_C, -curve[:91], angles[:91]))
 
 
 def noise_records():
-    """Chapter 4 and Table C.2: the thesis's noise numbers recomputed with its own convention."""
+    """Chapter 4 and Table C.2: the thesis's noise numbers recomputed with its own convention.
+
+    Returns
+    -------
+    list of Record
+        Bandwidths (``eq4.2/``, Hz), the BPW worked example (``eq4.8/`` V, ``eq4.9/`` V, ``eq4.10/`` dB),
+        the averaging divisor and hand-computed noise (``ch4.1/``, V), LTspice's results and the TPS noise
+        in degrees (``ch4.2/``, V, K, deg C, deg; :func:`tps_noise_angle_records`), and Table C.2's SNR
+        (``C.2/<column>/<angle>``, dB, to 0.1 dB).
+
+    References
+    ----------
+    Karel 2013, sec. 4.1-4.2, eqs. (4.1)-(4.10) and Table C.2; scripts D.1.
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import noise_records
+    >>> snr = next(r for r in noise_records() if r.name == "eq4.10/BPW albedo SNR")
+    >>> snr.thesis, round(snr.value, 1), snr.unit
+    (104.2, 104.2, 'dB')
+    """
     records = [
         _record("eq4.2/EPD BPW bandwidth", td.BW_PHOTODIODE_HZ, THESIS_ELECTRONICS.bpw.preamp.bandwidth_hz, "Hz",
                 "sec. 4.1, line 341"),
@@ -455,7 +830,26 @@ def noise_records():
 
 
 def tps_noise_angle_records():
-    """Sec. 4.2's claims on what the TPS noise means in degrees C and in degrees of angle."""
+    """Sec. 4.2's claims on what the TPS noise means in degrees C and in degrees of angle.
+
+    Returns
+    -------
+    list of Record
+        ``ch4.2/TPS ...``: the apparent temperature at 35 deg (deg C), the temperature change 8.3 uV makes
+        face-on (K), the angle error 1 K makes near normal incidence (deg), the temperatures 48 uV gives at
+        35 deg (deg C) and the angle error it makes there (deg).
+
+    References
+    ----------
+    Karel 2013, sec. 4.2.
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import tps_noise_angle_records
+    >>> first = tps_noise_angle_records()[0]
+    >>> first.name, first.thesis, round(first.value, 1)  # deg C
+    ('ch4.2/TPS apparent temperature at 35 deg', -20.0, -19.9)
+    """
     c = td.CH42_TPS
     angles, curve = det.script_d4_curve_C()
     at35 = float(curve[35])
@@ -495,10 +889,29 @@ def lit_face_counts(altitude_km=ALTITUDE_KM, n=20000):
     A face sees part of the Earth when its normal is less than 90 deg + the Earth's angular radius from
     nadir, and the Sun when it is less than 90 deg from it.
 
+    Parameters
+    ----------
+    altitude_km : float
+        Altitude, km (the Earth's angular radius, :func:`pilsencube.earth.angular_radius_deg`).
+    n : int
+        Directions of the Sun or nadir, a Fibonacci lattice on the sphere
+        (:func:`pilsencube.evaluate.fibonacci_sphere`).
+
     Returns
     -------
-    dict
-        ``sun_max``, ``earth_min``, ``earth_max`` (faces), ``earth_at_45_45`` (nadir at az 45, el 45).
+    dict of str -> int
+        ``sun_max``, ``earth_min``, ``earth_max`` (faces), ``earth_at_45_45`` (faces the Earth lights with
+        nadir at az 45, el 45 deg).
+
+    References
+    ----------
+    Karel 2013, sec. 5.1 (at most three faces in sunlight, at least five seeing the Earth).
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import lit_face_counts
+    >>> lit_face_counts(600.0, n=2000)
+    {'sun_max': 3, 'earth_min': 5, 'earth_max': 6, 'earth_at_45_45': 6}
     """
     directions = fibonacci_sphere(n)
     angle = np.degrees(np.arccos(np.clip(directions @ FACE_NORMALS.T, -1, 1)))
@@ -510,18 +923,83 @@ def lit_face_counts(altitude_km=ALTITUDE_KM, n=20000):
 
 
 def altitude_for_half_angle_km(half_angle_deg):
-    """The altitude at which the Earth's angular radius is ``half_angle_deg``, km."""
+    """The altitude at which the Earth's angular radius is ``half_angle_deg``, km.
+
+    Inverts rho = asin(R / (R + h)).
+
+    Parameters
+    ----------
+    half_angle_deg : float or array_like
+        The Earth's angular radius, deg (0 < rho <= 90).
+
+    Returns
+    -------
+    float or ndarray
+        Altitude above the Earth's surface, km, the shape of ``half_angle_deg``.
+
+    References
+    ----------
+    Karel 2013, sec. 5.2 (the Earth's half angle of 65 deg; scripts D.2 and D.4 use others).
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import altitude_for_half_angle_km
+    >>> round(float(altitude_for_half_angle_km(65.0)))  # km
+    659
+    """
     return (EARTH_RADIUS_M / np.sin(np.radians(half_angle_deg)) - EARTH_RADIUS_M) / 1e3
 
 
 def epd_sun_angle_for_current_deg(current_A):
-    """The Sun's angle at which Table C.1's EPD Sun column (pchip) gives ``current_A``, deg."""
+    """The Sun's angle at which Table C.1's EPD Sun column (pchip) gives ``current_A``, deg.
+
+    Parameters
+    ----------
+    current_A : float
+        EPD-365 photocurrent, A.
+
+    Returns
+    -------
+    float
+        Angle of incidence, deg (0...90; interpolated on a 0.01 deg grid of the column).
+
+    References
+    ----------
+    Karel 2013, Table C.1 and sec. 5.2 (albedo and sunlight overlap in the UV).
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import epd_sun_angle_for_current_deg
+    >>> round(epd_sun_angle_for_current_deg(1.08e-6), 1)  # deg: the Sun there reads like face-on albedo
+    52.1
+    """
     grid = np.linspace(0.0, 90.0, 9001)
     column = det.thesis_current_A("EPD", "sun", grid)
     return float(np.interp(-current_A, -column, grid))
 
 
 def lighting_records():
+    """Sections 5.1-5.3.3: how the Sun and the Earth light the cube, next to the package's geometry.
+
+    Returns
+    -------
+    list of Record
+        ``sec5.1/``, ``sec5.2/`` and ``sec5.3.3/`` records: the Sun's angular size (deg), how many faces
+        the Sun and the Earth light (faces, :func:`lit_face_counts`), the EPD Sun angle that reads like
+        face-on albedo (deg), the Earth's angular size and half angle in the text and in scripts D.2 and
+        D.4 (deg), and the TPS thresholds ``TvisEarth`` and the warmest Earth face (deg C).
+
+    References
+    ----------
+    Karel 2013, sec. 5.1-5.3.3 and scripts D.2, D.4.
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import lighting_records
+    >>> sun = lighting_records()[0]
+    >>> sun.name, sun.thesis, round(sun.value, 2), sun.agrees  # deg
+    ('sec5.1/Sun angular size', 0.5, 0.53, True)
+    """
     c = td.CH5
     counts = lit_face_counts()
     rho = float(angular_radius_deg(ALTITUDE_KM))
@@ -586,6 +1064,29 @@ def worked_example_direction(betas):
 
     A direction at beta above face f's plane has the component sin(beta) along f's normal; a lit face
     with no angle takes what normalisation leaves. None when the angles ask for more than a unit vector.
+
+    Parameters
+    ----------
+    betas : dict of int -> float or None
+        Face number (1-6) -> angle above the face's plane, deg; ``None`` for a lit face whose angle is
+        free (it shares what the named angles leave of the unit vector).
+
+    Returns
+    -------
+    ndarray, shape (3,), or None
+        Body-frame unit vector, or None when no direction has those angles.
+
+    References
+    ----------
+    Karel 2013, sec. 5.3.2 (the worked examples).
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import worked_example_direction
+    >>> worked_example_direction({2: 30.0, 5: 50.0}) is None  # sin^2 30 + sin^2 50 < 1 but no face free
+    True
+    >>> [round(float(x), 3) for x in worked_example_direction({1: 30.0, 5: None})]
+    [0.5, 0.0, 0.866]
     """
     v = np.zeros(3)
     free = []
@@ -603,6 +1104,27 @@ def worked_example_direction(betas):
 
 
 def worked_example_records():
+    """Sec. 5.3.2's worked examples: the rules' azimuth and elevation against the directions they describe.
+
+    Returns
+    -------
+    list of Record
+        ``sec5.3.2/<example>/...``: azimuth and elevation (deg) by the thesis's rules
+        (:func:`pilsencube.attitude.thesis.apply_rules`), of the direction the printed angles define
+        (:func:`worked_example_direction`; NaN when none does), and, for three faces, by the rules on the
+        corner between them.
+
+    References
+    ----------
+    Karel 2013, sec. 5.3.1-5.3.2.
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import worked_example_records
+    >>> first = worked_example_records()[0]
+    >>> first.name, first.value  # deg
+    ('sec5.3.2/[225, 45]/azimuth by the rules', 225.0)
+    """
     records = []
     for label, (betas, (az, el), source) in td.WORKED_EXAMPLES.items():
         lit = np.zeros(6, dtype=bool)
@@ -618,7 +1140,6 @@ def worked_example_records():
         direction = worked_example_direction(betas)
         if label == "[90, gamma]":
             # "for faces 2 and 5 alone, beta = 30 and gamma = 50 can never occur": a claim, 1 = it holds.
-            sq = np.sin(np.radians(30.0)) ** 2 + np.sin(np.radians(50.0)) ** 2
             records.append(_record(f"sec5.3.2/{label}/faces 2 and 5 alone at 30 and 50 deg cannot occur", 1.0,
                                    float(direction is None), "claim", source, rtol=0.0))
             continue
@@ -653,6 +1174,25 @@ def worked_example_records():
 
 
 def table_records():
+    """Sections 5.3.4-5.3.5: the sizes of the codes, the unique vector and the look-up tables.
+
+    Returns
+    -------
+    list of Record
+        ``sec5.3.4/``: states of a 5-bit code, states used, the code of 90 deg, the unused-face code and
+        the unique vector's bits; ``sec5.3.5/``: the table sizes (entries) and the azimuth table's entries
+        in use (fewer than 1024).
+
+    References
+    ----------
+    Karel 2013, sec. 5.3.4-5.3.5.
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import table_records
+    >>> [(r.name, r.value) for r in table_records()[:2]]
+    [('sec5.3.4/states of a 5-bit code', 32.0), ('sec5.3.4/states used', 20.0)]
+    """
     c = td.CH5
     unused = np.full(6, CODE_UNUSED)
     azimuth = azimuth_table_deg()
@@ -690,6 +1230,27 @@ def c3_elevation_from_bins(step_deg=0.05):
     with the quantiser generated from the same model; each code's bin is the range of angles that gives
     it, and the elevation is that of the direction at the bin's centre. Code 0 (a reading above the
     0 deg value) is normal incidence.
+
+    Parameters
+    ----------
+    step_deg : float
+        Step of the incidence sweep, deg.
+
+    Returns
+    -------
+    ndarray, shape (20,)
+        Elevation for codes k = 0...19, deg (NaN for a code no angle gives), rounded to 1e-9 deg.
+
+    References
+    ----------
+    Karel 2013, Table C.3 and sec. 5.3.4 (the 5 deg bins).
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import c3_elevation_from_bins
+    >>> elevation = c3_elevation_from_bins()
+    >>> elevation.shape, [float(e) for e in elevation[:3]], float(elevation[-1])  # deg
+    ((20,), [90.0, 87.5, 82.5], 0.0)
     """
     angle = np.arange(0.0, 90.0 + step_deg / 2, step_deg)
     current = face_sweep(angle, "sun").epd_A[:, 0]
@@ -707,7 +1268,27 @@ def c3_elevation_from_bins(step_deg=0.05):
 
 
 def attitude_records():
-    """Table C.3 (as printed, against the quantiser bins) and script D.5's printed result."""
+    """Table C.3 (as printed, against the quantiser bins) and script D.5's printed result.
+
+    Returns
+    -------
+    list of Record
+        ``C.3/<code>``: Table C.3's elevations against :func:`c3_elevation_from_bins` (deg, to 0.05 deg);
+        ``D.5/<variable>``: the thesis's printed azimuths and elevations (deg) against
+        :func:`pilsencube.estimate` on script D.5's inputs (typos fixed); ``ch6/``: chapter 6's Sun error
+        bounds, which cannot be recomputed (NaN).
+
+    References
+    ----------
+    Karel 2013, Table C.3, appendix D.5 and ch. 6.
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import attitude_records
+    >>> el = next(r for r in attitude_records() if r.name == "D.5/ELsunEPD")
+    >>> el.thesis, el.value, el.agrees  # deg
+    (-67.5, -67.5, True)
+    """
     derived = c3_elevation_from_bins()
     records = [_record(f"C.3/{bits}", printed, derived[int(bits, 2)], "deg", "Table C.3, lines 1532-1554", atol=0.05)
                for bits, printed in td.C3_PRINTED]
@@ -741,9 +1322,33 @@ def tps_sun_discrimination(n=4000, seed=2013, altitude_km=ALTITUDE_KM):
     lit by the Sun alone reads (the Sun face-on, the Earth behind the face), and the share of sunlit
     scenes with a Sun face left free when that is the threshold.
 
+    Parameters
+    ----------
+    n : int
+        Random scenes drawn (the sunlit ones are kept).
+    seed : int
+        Seed of :func:`numpy.random.default_rng`.
+    altitude_km : float
+        Altitude, km.
+
     Returns
     -------
-    dict
+    dict of str -> float
+        ``scenes`` (sunlit scenes, int); for model ``physical`` and ``thesis``:
+        ``<model>_sun_undetermined`` (fraction) and ``<model>_faces_above_tvis`` (faces, mean);
+        ``physical_threshold_C`` (deg C), ``physical_sun_free_at_threshold`` (fraction) and
+        ``physical_earth_angle_at_threshold_deg`` (the Earth's angle from a face reading that, deg).
+
+    References
+    ----------
+    Karel 2013, sec. 5.3.3 and flow chart E.1 (``TvisEarth`` = -202.4 deg C).
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import tps_sun_discrimination
+    >>> out = tps_sun_discrimination(n=200)
+    >>> out["scenes"], round(out["physical_threshold_C"], 1)  # sunlit scenes, deg C
+    (135, -109.9)
     """
     scenes = uniform_scenes(n, np.random.default_rng(seed), altitude_km=altitude_km)
     sunlit = ~scenes.eclipsed
@@ -783,13 +1388,47 @@ def reproduce():
         codes and table sizes (``sec5.*``), Table C.3 as printed against the quantiser bins (``C.3/<code>``),
         script D.5's printed result (``D.5/``) and chapter 6's example (``ch6/``). Every record that does
         not agree has a note naming its erratum; no two notes are the same.
+
+    References
+    ----------
+    J. Karel, *Usability analysis of optical sensors for PilsenCUBE picosatellite attitude determination
+    system*, master thesis, University of West Bohemia, Pilsen, 2013.
+
+    Examples
+    --------
+    >>> import pilsencube as pc
+    >>> records = pc.reproduce()
+    >>> records[0].name
+    'ch2/Sun effective temperature (Stefan-Boltzmann)'
+    >>> all(r.agrees or "see erratum E" in r.note for r in records)
+    True
     """
     return (chapter2_records() + detector_records() + table_c1_records() + script_records() + noise_records()
             + lighting_records() + worked_example_records() + table_records() + attitude_records())
 
 
 def summary(records):
-    """Per thesis source: records, agreeing, off with a note (and, separately, not reproducible)."""
+    """Per thesis source: records, agreeing, off with a note (and, separately, not reproducible).
+
+    Parameters
+    ----------
+    records : sequence of Record
+        E.g. :func:`reproduce`'s.
+
+    Returns
+    -------
+    dict of str -> dict of str -> int
+        Group title (:func:`group_of`) -> ``records``, ``agreeing``, ``off, with a note`` and ``not
+        reproducible`` (off, with a NaN value), in the order the groups first appear.
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import Record, summary
+    >>> records = [Record("C.1/EPD sun/0", 6.18e-6, 6.25e-6, "A", 0.011),
+    ...            Record("C.1/EPD sun/5", 6.16e-6, float("nan"), "A", float("nan"), agrees=False)]
+    >>> summary(records)
+    {'Table C.1: photocurrents': {'records': 2, 'agreeing': 1, 'off, with a note': 0, 'not reproducible': 1}}
+    """
     out = {}
     for r in records:
         row = out.setdefault(group_of(r.name), {"records": 0, "agreeing": 0, "off, with a note": 0,
@@ -813,7 +1452,25 @@ _OTHER = {"degC": ("°C", 1.0), "deg": ("°", 1.0), "m2": ("mm²", 1e6), "W/m2":
 
 
 def display_unit(record):
-    """The unit a record is shown in (SI prefix from the thesis's magnitude) and the factor from SI."""
+    """The unit a record is shown in (SI prefix from the thesis's magnitude) and the factor from SI.
+
+    Parameters
+    ----------
+    record : Record
+
+    Returns
+    -------
+    unit : str
+        The unit to show, e.g. ``"µA"``, ``"°C"``, ``"%"`` (a fraction) or ``"×"`` (a ratio of 1.5 or more).
+    scale : float
+        The factor that takes the record's SI values to that unit.
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import Record, display_unit
+    >>> display_unit(Record("C.1/EPD sun/0", 6.18e-6, 6.25e-6, "A", 0.011))
+    ('µA', 1000000.0)
+    """
     if record.unit in _PREFIXED:
         for limit, unit, scale in _PREFIXED[record.unit]:
             if abs(record.thesis) >= limit or limit == 0.0:
@@ -824,8 +1481,31 @@ def display_unit(record):
 
 
 def markdown_table(records):
-    """Records as a MyST Markdown table for the book: units in the header when the records share one,
-    each note's erratum a link (``{ref}`` to ``erratum-eN``), and where the thesis prints them."""
+    """Records as a MyST Markdown table for the book.
+
+    Units are in the header when the records share one (else in a column of their own), each note's
+    erratum is a link (``{ref}`` to ``erratum-eN``), and the line above the table says where the thesis
+    prints the numbers.
+
+    Parameters
+    ----------
+    records : sequence of Record
+
+    Returns
+    -------
+    str
+        ``Printed in: ...``, a blank line and the table (record, thesis, package, relative difference,
+        agrees, note), values in :func:`display_unit`'s units to 5 significant digits.
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import Record, markdown_table
+    >>> table = markdown_table([Record("C.1/EPD sun/0", 6.18e-6, 6.25e-6, "A", 0.0113, source="Table C.1")])
+    >>> print(table.splitlines()[0])
+    Printed in: Table C.1.
+    >>> print(table.splitlines()[-1])
+    | `C.1/EPD sun/0` | 6.18 | 6.25 | +1.13% | ✓ |  |
+    """
     units = [display_unit(r) for r in records]
     shared = len({u for u, _ in units}) == 1
     head = f" ({units[0][0]})" if shared else ""
@@ -845,7 +1525,24 @@ def markdown_table(records):
 
 
 def format_table(records):
-    """Plain-text table of records (the CLI's output)."""
+    """Plain-text table of records (the CLI's output).
+
+    Parameters
+    ----------
+    records : sequence of Record
+
+    Returns
+    -------
+    str
+        A header line and one line per record: name, thesis, package, unit, relative error, note.
+
+    Examples
+    --------
+    >>> from pilsencube.reproduce import Record, format_table
+    >>> record = Record("C.1/EPD sun/0", 6.18e-6, 6.25e-6, "A", 0.0113, note="see erratum E2")
+    >>> print(format_table([record]).splitlines()[1])
+    C.1/EPD sun/0    6.18e-06    6.25e-06 A    1.13%  see erratum E2
+    """
     lines = [f"{'name':58s} {'thesis':>12s} {'package':>12s} {'unit':7s} {'rel.err':>9s}  note"]
     for r in records:
         lines.append(f"{r.name:58s} {r.thesis:12.5g} {r.value:12.5g} {r.unit:7s} {r.rel_error:9.2%}  {r.note}")

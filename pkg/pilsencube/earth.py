@@ -26,12 +26,66 @@ def _altitude_m(altitude_km):
 
 
 def angular_radius_rad(altitude_km):
-    """Angular radius of the Earth's disk seen from ``altitude_km``: asin(R / (R + h)), rad."""
+    """Angular radius of the Earth's disk seen from ``altitude_km``: asin(R / (R + h)), rad.
+
+    Parameters
+    ----------
+    altitude_km : float or array_like
+        Altitude above the mean Earth radius (6371 km), km, within (0, 1e6].
+
+    Returns
+    -------
+    ndarray
+        The half angle rho of the Earth's disk, rad, the shape of ``altitude_km``.
+
+    Raises
+    ------
+    ValueError
+        If an altitude is not finite or outside (0, :data:`pilsencube.constants.MAX_ALTITUDE_KM`] km.
+
+    References
+    ----------
+    Karel 2013, sec. 5.2 (the Earth "spans 130 deg" from low orbit).
+
+    Examples
+    --------
+    >>> import pilsencube as pc
+    >>> f"{float(pc.earth.angular_radius_rad(600.0)):.4f} rad"
+    '1.1529 rad'
+    """
     return np.arcsin(EARTH_RADIUS_M / (EARTH_RADIUS_M + _altitude_m(altitude_km)))
 
 
 def angular_radius_deg(altitude_km):
-    """Angular radius of the Earth's disk, degrees (the thesis's ~65 deg half-span at LEO)."""
+    """Angular radius of the Earth's disk, degrees (the thesis's ~65 deg half-span at LEO).
+
+    Parameters
+    ----------
+    altitude_km : float or array_like
+        Altitude above the mean Earth radius, km, within (0, 1e6].
+
+    Returns
+    -------
+    ndarray
+        ``degrees(asin(R / (R + h)))``, deg, the shape of ``altitude_km``.
+
+    Raises
+    ------
+    ValueError
+        If an altitude is not finite or outside (0, :data:`pilsencube.constants.MAX_ALTITUDE_KM`] km.
+
+    References
+    ----------
+    Karel 2013, sec. 5.2: a 130 deg span, 65 deg half angle.
+
+    Examples
+    --------
+    >>> import pilsencube as pc
+    >>> round(float(pc.earth.angular_radius_deg(600.0)), 2)
+    66.05
+    >>> [round(float(a), 1) for a in pc.earth.angular_radius_deg([400.0, 35786.0])]  # LEO and GEO, deg
+    [70.2, 8.7]
+    """
     return np.degrees(angular_radius_rad(altitude_km))
 
 
@@ -40,15 +94,16 @@ def plate_sphere_view_factor(incidence_deg, altitude_km):
 
     Parameters
     ----------
-    incidence_deg : array_like
+    incidence_deg : float or array_like
         Angle between the plate's outward normal and the direction to the Earth's centre, deg.
-    altitude_km : array_like
+    altitude_km : float or array_like
         Altitude above the surface, km. Broadcast.
 
     Returns
     -------
     ndarray
-        F in [0, 1/H^2], H = (R + h) / R. For full visibility (the plate's plane misses the sphere,
+        The broadcast shape of the inputs; F in [0, 1/H^2] (dimensionless), H = (R + h) / R.
+        For full visibility (the plate's plane misses the sphere,
         ``theta <= acos(1/H)``) F = cos(theta) / H^2; for partial visibility the closed form of
         Howell's catalogue (differential plane element to sphere, plane intersecting the sphere);
         0 beyond ``theta = pi/2 + rho``.
@@ -58,6 +113,20 @@ def plate_sphere_view_factor(incidence_deg, altitude_km):
     J. R. Howell, R. Siegel, M. P. Menguc, *Thermal Radiation Heat Transfer*, 5th ed., configuration
     factor catalogue: "differential planar element to sphere". Checked against a direct integration over the
     visible cap in the tests.
+
+    Raises
+    ------
+    ValueError
+        If an altitude is not finite or outside (0, 1e6] km.
+
+    Examples
+    --------
+    Facing the Earth, edge-on to it (partial visibility) and facing away, at 600 km:
+
+    >>> import numpy as np
+    >>> import pilsencube as pc
+    >>> np.round(pc.earth.plate_sphere_view_factor([0.0, 90.0, 170.0], 600.0), 4).tolist()
+    [0.8353, 0.2489, 0.0]
     """
     theta = np.radians(np.asarray(incidence_deg, dtype=float))
     h_ratio = (EARTH_RADIUS_M + _altitude_m(altitude_km)) / EARTH_RADIUS_M
@@ -86,11 +155,25 @@ def in_eclipse(sun, nadir, altitude_km):
     ----------
     sun, nadir : array_like, shape (..., 3)
         Unit vectors from the cube to the Sun and to the Earth's centre (any common frame).
-    altitude_km : array_like, shape (...)
+    altitude_km : float or array_like, shape (...)
+        Altitude, km.
 
     Returns
     -------
     ndarray of bool, shape (...)
+        True where the Sun is less than the Earth's angular radius from nadir.
+
+    Raises
+    ------
+    ValueError
+        If an altitude is not finite or outside (0, 1e6] km.
+
+    Examples
+    --------
+    >>> import pilsencube as pc
+    >>> nadir = [0.0, 0.0, -1.0]
+    >>> pc.earth.in_eclipse([[0.0, 0.0, -1.0], [0.0, 0.6, 0.8]], nadir, 600.0).tolist()
+    [True, False]
     """
     cos_sep = np.sum(np.asarray(sun) * np.asarray(nadir), axis=-1)
     return cos_sep > np.cos(angular_radius_rad(altitude_km))
@@ -119,6 +202,19 @@ class CapQuadrature:
         Solid angle of each node, sr; they sum to the cap's solid angle 2 pi (1 - cos rho).
     cos_solar_zenith : ndarray, shape (..., M)
         Cosine of the Sun's zenith angle at the ground point of each node (negative: night).
+
+    Examples
+    --------
+    Built by :func:`cap_quadrature`; its weights add up to the cap's solid angle:
+
+    >>> import numpy as np
+    >>> import pilsencube as pc
+    >>> cap = pc.earth.cap_quadrature([0.0, 0.6, 0.8], [0.0, 0.0, -1.0], 600.0)
+    >>> cap.directions.shape, f"{cap.weights_sr.sum():.4f} sr"
+    ((96, 3), '3.7330 sr')
+    >>> rho = pc.earth.angular_radius_rad(600.0)
+    >>> f"{2 * np.pi * (1 - np.cos(rho)):.4f} sr"
+    '3.7330 sr'
     """
 
     local: np.ndarray
@@ -165,12 +261,30 @@ def cap_quadrature(sun, nadir, altitude_km, n_radial=CAP_NODES[0], n_azimuth=CAP
     sun, nadir : ndarray, shape (..., 3)
         Unit vectors to the Sun and to the Earth's centre.
     altitude_km : ndarray, shape (...)
+        Altitude, km. Broadcast against the vectors' leading axes.
     n_radial, n_azimuth : int
-        Nodes in mu and in psi.
+        Nodes in mu and in psi (M = n_radial * n_azimuth).
 
     Returns
     -------
     CapQuadrature
+        Nodes, weights (sr) and solar zenith cosines, with the batch shape of the inputs.
+
+    Raises
+    ------
+    ValueError
+        If an altitude is not finite or outside (0, 1e6] km.
+
+    Examples
+    --------
+    The Sun 36.9 deg from the zenith of the sub-cube point: all 96 nodes lit.
+
+    >>> import pilsencube as pc
+    >>> cap = pc.earth.cap_quadrature([0.0, 0.6, 0.8], [0.0, 0.0, -1.0], 600.0)
+    >>> cap.local.shape, cap.weights_sr.shape, bool((cap.cos_solar_zenith > 0).all())
+    ((96, 3), (96,), True)
+    >>> pc.earth.cap_quadrature([[0.0, 0.6, 0.8]] * 4, [0.0, 0.0, -1.0], [400.0, 500.0, 600.0, 700.0]).local.shape
+    (4, 96, 3)
     """
     sun, nadir = np.broadcast_arrays(np.asarray(sun, float), np.asarray(nadir, float))
     altitude_km = np.asarray(altitude_km, dtype=float)
@@ -204,19 +318,36 @@ def cap_quadrature(sun, nadir, altitude_km, n_radial=CAP_NODES[0], n_azimuth=CAP
     basis = np.stack([x_axis, y_axis, nadir], axis=-2)  # (..., 3, 3)
     weights = ((1 - cos_rho) / 2 * gl_w)[..., None] * (2 * np.pi / n_azimuth) * np.ones(n_azimuth)
     weights = np.broadcast_to(weights.reshape(batch + (nodes,)), shape + (nodes,))
-    cos_sz = (np.sin(central)[..., None] * np.cos(psi)) * sin_sun_zenith[..., None] + np.cos(central)[..., None] * cos_sun_zenith[..., None]
+    cos_sz = ((np.sin(central)[..., None] * np.cos(psi)) * sin_sun_zenith[..., None]
+              + np.cos(central)[..., None] * cos_sun_zenith[..., None])
     return CapQuadrature(coef.reshape(batch + (nodes, 3)), basis, weights, cos_sz.reshape(shape + (nodes,)))
 
 
 def response_table(angular_responses, size=2048):
     """Tabulate angular responses on ``size + 1`` equally spaced cosines of incidence in [0, 1].
 
+    Parameters
+    ----------
+    angular_responses : sequence of callable
+        D functions of the cosine of incidence, each returning the relative response (1 at normal
+        incidence), e.g. each detector's ``angular_response`` (:class:`pilsencube.detectors.Detector`).
+    size : int
+        Intervals of the table (K).
+
     Returns
     -------
     ndarray of float32, shape (size + 1, len(angular_responses))
         Row ``i`` holds the responses at cos = i / size; :func:`face_kernels` looks up the nearest
         row. For the package's responses the lookup is within 1e-3 of the peak response, inside the
-        quadrature's own error; float32 keeps the table in the processor's first-level cache.
+        quadrature's own error; float32 keeps the table in the processor's first-level cache. Row 0
+        (grazing) is 0. Read-only.
+
+    Examples
+    --------
+    >>> import pilsencube as pc
+    >>> table = pc.earth.response_table([lambda c: c, lambda c: c**2])
+    >>> table.shape, table.dtype, table[1024].tolist()  # at cos = 0.5
+    ((2049, 2), dtype('float32'), [0.5, 0.25])
     """
     cosines = np.linspace(0.0, 1.0, size + 1)
     table = np.stack([np.asarray(g(cosines), dtype=float) for g in angular_responses], axis=-1)
@@ -246,6 +377,7 @@ def face_kernels(cap, table, radiance_weights):
     Parameters
     ----------
     cap : CapQuadrature
+        Nodes over the visible cap (:func:`cap_quadrature`).
     table : ndarray, shape (K + 1, D)
         Angular responses from :func:`response_table`.
     radiance_weights : sequence of ndarray, shape (..., M)
@@ -254,8 +386,21 @@ def face_kernels(cap, table, radiance_weights):
     Returns
     -------
     ndarray, shape (D, len(radiance_weights), ..., 6)
-        ``sum_nodes w_sr * weight * g(n_face . d)``, sr. With g = cos and weight 1 this is pi times
-        the plate-to-sphere view factor.
+        ``sum_nodes w_sr * weight * g(n_face . d)``, sr, for faces 1 ... 6. With g = cos and weight 1
+        this is pi times the plate-to-sphere view factor.
+
+    Examples
+    --------
+    Face 6 (-Z) looks straight down: pi F of :func:`plate_sphere_view_factor`, sr.
+
+    >>> import numpy as np
+    >>> import pilsencube as pc
+    >>> cap = pc.earth.cap_quadrature([0.0, 0.6, 0.8], [0.0, 0.0, -1.0], 600.0)
+    >>> kernel = pc.earth.face_kernels(cap, pc.earth.response_table([lambda c: c]), [np.ones(96)])
+    >>> kernel.shape, round(float(kernel[0, 0, 5]), 3)
+    ((1, 1, 6), 2.624)
+    >>> round(float(np.pi * pc.earth.plate_sphere_view_factor(0.0, 600.0)), 3)
+    2.624
     """
     batch, nodes = cap.weights_sr.shape[:-1], cap.weights_sr.shape[-1]
     weights = np.stack([cap.weights_sr * rw for rw in radiance_weights], axis=-2).astype(np.float32)
@@ -279,6 +424,7 @@ def cap_integrals(sun, nadir, altitude_km, table, nodes=CAP_NODES):
     sun, nadir : ndarray, shape (..., 3)
         Unit vectors to the Sun and to the Earth's centre.
     altitude_km : ndarray, shape (...)
+        Altitude, km.
     table : ndarray, shape (K + 1, D)
         Angular responses from :func:`response_table`.
     nodes : (int, int)
@@ -291,6 +437,26 @@ def cap_integrals(sun, nadir, altitude_km, table, nodes=CAP_NODES):
         Index 0 of the second axis: ``sum w_sr max(cos sz, 0) g(n . d)``, the sunlit ground weighted by
         the Sun's elevation there (times a E / pi: the Lambertian albedo radiance); index 1:
         ``sum w_sr g(n . d)``, the Earth's disk as the face sees it (times a radiance: its emission), sr.
+
+    Raises
+    ------
+    ValueError
+        If an altitude is not finite or outside (0, 1e6] km.
+
+    References
+    ----------
+    Karel 2013, eq. (3.2) (the albedo current this replaces with the lit cap) and eq. (3.3) (the TPS's
+    weighting of the Earth it sees).
+
+    Examples
+    --------
+    A cosine receiver looking down (face 6) with the Sun 36.9 deg from the local zenith:
+
+    >>> import pilsencube as pc
+    >>> table = pc.earth.response_table([lambda c: c])
+    >>> kernels = pc.earth.cap_integrals([0.0, 0.6, 0.8], [0.0, 0.0, -1.0], 600.0, table)
+    >>> kernels.shape, [round(float(k), 3) for k in kernels[0, :, 5]]  # sr
+    ((1, 2, 6), [2.083, 2.624])
     """
     cap = cap_quadrature(sun, nadir, altitude_km, *nodes)
     return face_kernels(cap, table, [np.clip(cap.cos_solar_zenith, 0.0, None), np.ones_like(cap.weights_sr)])
@@ -320,6 +486,16 @@ class CapIntegralTable:
     earth_view : ndarray of float32, shape (D, n_face, n_view_azimuth), or None
         ``cap_integrals(...)[:, 1]`` (no Sun in it), sr; None (and no ``view_azimuth_deg``) when the
         table was built without it.
+
+    Examples
+    --------
+    Built by :func:`tabulate_cap_integrals` (a coarse grid here, to be quick):
+
+    >>> import pilsencube as pc
+    >>> table = pc.earth.response_table([lambda c: c])
+    >>> cap_table = pc.earth.tabulate_cap_integrals(600.0, table, steps_deg=(5.0, 5.0, 15.0, 5.0))
+    >>> cap_table.albedo.shape, cap_table.earth_view.shape, float(cap_table.sun_deg[0])
+    ((1, 24, 33, 13), (1, 33, 37), 65.0)
     """
 
     altitude_km: float
@@ -351,6 +527,7 @@ def tabulate_cap_integrals(altitude_km, table, nodes=CAP_NODES, steps_deg=CAP_TA
     Parameters
     ----------
     altitude_km : float
+        Altitude, km.
     table : ndarray, shape (K + 1, D)
         Angular responses (:func:`response_table`).
     nodes : (int, int)
@@ -363,6 +540,20 @@ def tabulate_cap_integrals(altitude_km, table, nodes=CAP_NODES, steps_deg=CAP_TA
     Returns
     -------
     CapIntegralTable
+        The kernels on the grid, float32, sr.
+
+    Raises
+    ------
+    ValueError
+        If ``steps_deg`` is not four finite positive angles, or the altitude is outside (0, 1e6] km.
+
+    Examples
+    --------
+    >>> import pilsencube as pc
+    >>> table = pc.earth.response_table([lambda c: c])
+    >>> cap_table = pc.earth.tabulate_cap_integrals(600.0, table, earth_view=False)
+    >>> cap_table.albedo.shape, cap_table.earth_view is None
+    ((1, 115, 158, 37), True)
     """
     altitude_km = float(altitude_km)
     steps = np.asarray(steps_deg, dtype=float)
@@ -434,7 +625,30 @@ def _interpolated_albedo(t, geometry):
 
 
 def interpolate_albedo_kernel(cap_table, sun, nadir):
-    """The albedo kernel alone, ``interpolate_cap_integrals(...)[:, 0]``: (D, ..., 6), sr, float32."""
+    """The albedo kernel alone, ``interpolate_cap_integrals(...)[:, 0]``: (D, ..., 6), sr, float32.
+
+    Parameters
+    ----------
+    cap_table : CapIntegralTable
+        The tabulated kernels (:func:`tabulate_cap_integrals`; ``earth_view=False`` is enough).
+    sun, nadir : ndarray, shape (..., 3)
+        Unit vectors to the Sun and to the Earth's centre, body frame.
+
+    Returns
+    -------
+    ndarray of float32, shape (D, ..., 6)
+        ``sum w_sr max(cos sz, 0) g(n . d)`` of each face, sr.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pilsencube as pc
+    >>> table = pc.earth.response_table([lambda c: c])
+    >>> cap_table = pc.earth.tabulate_cap_integrals(600.0, table, earth_view=False)
+    >>> kernel = pc.earth.interpolate_albedo_kernel(cap_table, np.array([0.0, 0.6, 0.8]), np.array([0.0, 0.0, -1.0]))
+    >>> kernel.shape, kernel.dtype, round(float(kernel[0, 5]), 3)
+    ((1, 6), dtype('float32'), 2.083)
+    """
     return _interpolated_albedo(cap_table, _table_geometry(cap_table, sun, nadir))
 
 
@@ -447,13 +661,31 @@ def interpolate_cap_integrals(cap_table, sun, nadir):
     Parameters
     ----------
     cap_table : CapIntegralTable
+        The tabulated kernels (:func:`tabulate_cap_integrals`), with the Earth view.
     sun, nadir : ndarray, shape (..., 3)
-        Unit vectors.
+        Unit vectors to the Sun and to the Earth's centre, body frame.
 
     Returns
     -------
     ndarray, shape (D, 2, ..., 6)
-        As :func:`cap_integrals`.
+        As :func:`cap_integrals`, sr.
+
+    Raises
+    ------
+    ValueError
+        If the table was built without the Earth view (``earth_view=False``).
+
+    Examples
+    --------
+    A coarse table (5 deg steps, quick to build) against the quadrature's 2.083 and 2.624 sr:
+
+    >>> import numpy as np
+    >>> import pilsencube as pc
+    >>> table = pc.earth.response_table([lambda c: c])
+    >>> cap_table = pc.earth.tabulate_cap_integrals(600.0, table, steps_deg=(5.0, 5.0, 15.0, 5.0))
+    >>> kernels = pc.earth.interpolate_cap_integrals(cap_table, np.array([0.0, 0.6, 0.8]), np.array([0.0, 0.0, -1.0]))
+    >>> kernels.shape, [round(float(k), 3) for k in kernels[0, :, 5]]
+    ((1, 2, 6), [2.082, 2.624])
     """
     if cap_table.earth_view is None:
         raise ValueError("this CapIntegralTable was built without the Earth view (earth_view=False)")
@@ -473,13 +705,77 @@ def earth_ir_spectral_irradiance(wavelength_m, incidence_deg, altitude_km, tempe
 
     The Earth as a blackbody sphere at ``temperature_K``: E(lambda) = pi B(lambda, T) F(theta, h), F the
     plate-to-sphere view factor. Broadcast: wavelength along the last axis of the result.
+
+    Parameters
+    ----------
+    wavelength_m : float or array_like, shape (K,)
+        Wavelengths, m.
+    incidence_deg : float or array_like
+        Angle between the plate's normal and nadir, deg.
+    altitude_km : float or array_like
+        Altitude, km. Broadcast against ``incidence_deg``.
+    temperature_K : float
+        The Earth's temperature, K (the thesis's 288 K).
+
+    Returns
+    -------
+    ndarray, shape (..., K)
+        Spectral irradiance, W m^-2 m^-1; the leading shape is that of ``incidence_deg`` and
+        ``altitude_km`` broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an altitude, wavelength or the temperature is out of range.
+
+    References
+    ----------
+    Karel 2013, ch. 2 (the Earth as a 288 K blackbody, its peak near 10 um).
+
+    Examples
+    --------
+    >>> import pilsencube as pc
+    >>> e = pc.earth.earth_ir_spectral_irradiance([10e-6, 20e-6], [0.0, 90.0], 600.0)
+    >>> e.shape, f"{e[0, 0] * 1e-6:.1f} W m^-2 um^-1"
+    ((2, 2), '21.3 W m^-2 um^-1')
     """
     f = plate_sphere_view_factor(incidence_deg, altitude_km)
     return np.pi * planck_radiance(np.asarray(wavelength_m), temperature_K) * np.asarray(f)[..., None]
 
 
 def earth_ir_irradiance_W_m2(incidence_deg, altitude_km, temperature_K=288.0):
-    """Total irradiance of the Earth's emission on a flat plate: sigma T^4 F(theta, h), W/m^2."""
+    """Total irradiance of the Earth's emission on a flat plate: sigma T^4 F(theta, h), W/m^2.
+
+    Parameters
+    ----------
+    incidence_deg : float or array_like
+        Angle between the plate's normal and nadir, deg.
+    altitude_km : float or array_like
+        Altitude, km. Broadcast against ``incidence_deg``.
+    temperature_K : float
+        The Earth's temperature, K.
+
+    Returns
+    -------
+    ndarray
+        Irradiance, W/m^2, the broadcast shape of the inputs.
+
+    Raises
+    ------
+    ValueError
+        If an altitude or the temperature is out of range.
+
+    References
+    ----------
+    Karel 2013, ch. 2.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pilsencube as pc
+    >>> np.round(pc.earth.earth_ir_irradiance_W_m2([0.0, 90.0], 600.0), 1).tolist()  # W/m^2
+    [325.8, 97.1]
+    """
     return stefan_boltzmann_exitance(temperature_K) * plate_sphere_view_factor(incidence_deg, altitude_km)
 
 
@@ -490,19 +786,44 @@ def albedo_irradiance_W_m2(sun, nadir, altitude_km, albedo=0.30, model="physical
     ----------
     sun, nadir : array_like, shape (..., 3)
         Unit vectors to the Sun and to the Earth's centre, body frame.
-    altitude_km : array_like
+    altitude_km : float or array_like, shape (...)
+        Altitude, km.
     albedo : float
+        The Earth's albedo (dimensionless).
     model : {"physical", "uniform"}
         ``"physical"``: Lambertian reflection of the sunlit part of the visible cap, each point at its
         own solar zenith angle. ``"uniform"``: the thesis's picture (eq. 3.2), the whole visible cap
         lit as if the Sun were overhead everywhere, S a F(theta), whatever the Sun's position.
         The physical integral is :func:`cap_integrals`, the one :func:`pilsencube.simulate` uses.
     solar_constant_W_m2 : float, optional
-        Defaults to :data:`pilsencube.constants.SOLAR_CONSTANT_W_M2`.
+        Solar irradiance at the Earth, W/m^2. Defaults to :data:`pilsencube.constants.SOLAR_CONSTANT_W_M2`.
 
     Returns
     -------
     ndarray, shape (..., 6)
+        Irradiance on faces 1 ... 6, W/m^2.
+
+    Raises
+    ------
+    ValueError
+        If ``model`` is neither ``"physical"`` nor ``"uniform"``, or an altitude is out of range.
+
+    References
+    ----------
+    Karel 2013, eq. (3.2) (the uniform picture, albedo 0.3).
+
+    Examples
+    --------
+    The Sun 36.9 deg from the local zenith: the physical model's face 6 (looking down) gets less than
+    the uniform picture's, which lights the whole cap as if the Sun were overhead.
+
+    >>> import numpy as np
+    >>> import pilsencube as pc
+    >>> sun, nadir = np.array([0.0, 0.6, 0.8]), np.array([0.0, 0.0, -1.0])
+    >>> np.round(pc.earth.albedo_irradiance_W_m2(sun, nadir, 600.0), 1).tolist()
+    [80.8, 87.5, 80.8, 74.2, 0.0, 270.8]
+    >>> round(float(pc.earth.albedo_irradiance_W_m2(sun, nadir, 600.0, model="uniform")[5]), 1)
+    341.0
     """
     s0 = SOLAR_CONSTANT_W_M2 if solar_constant_W_m2 is None else solar_constant_W_m2
     sun = np.asarray(sun, dtype=float)

@@ -1,7 +1,19 @@
 """Reference data printed in the thesis (Karel 2013), kept verbatim with its source.
 
 These numbers are what the package is compared against (:func:`pilsencube.reproduce`) and what the
-``model="thesis"`` forward model interpolates; nothing else in the package types them in.
+``model="thesis"`` forward model interpolates; nothing else in the package types them in. Each constant's
+comment names where it is printed (table, equation, script or section, and the line of the seed text
+``karel-2013-thesis.txt``); SI units unless its name says otherwise. Every array is read-only, every
+dict a read-only mapping.
+
+Examples
+--------
+>>> import pilsencube as pc
+>>> td = pc.thesis_data
+>>> f"EPD Sun at 0 deg: {td.C1_CURRENT_A['EPD', 'sun'][0] * 1e6:.2f} uA"
+'EPD Sun at 0 deg: 6.18 uA'
+>>> td.C1_ANGLE_DEG.shape, td.C1_ANGLE_DEG.flags.writeable
+((19,), False)
 """
 from types import MappingProxyType
 
@@ -26,10 +38,12 @@ ALBEDO = 0.3
 
 #: The TPS 230 angular sensitivity of scripts D.2-D.4 (pchip through these points).
 TPS_CURVE_ANGLE_DEG = np.array([-90, -80, -60, -40, -20, 0, 20, 40, 60, 80, 90], dtype=float)
+#: The sensitivity at those points (1 at normal incidence).
 TPS_CURVE_SENSITIVITY = np.array([0, 0.005, 0.05, 0.5, 0.95, 1, 0.95, 0.5, 0.05, 0.005, 0])
 
-#: Script D.2's result: the Earth (288.15 K) seen face-on, deg C; D.3's: the Sun (5780 K) face-on.
+#: Script D.2's result: the Earth (288.15 K) seen face-on, deg C.
 D2_EARTH_FACE_ON_C = 13.91
+#: Script D.3's result: the Sun (5780 K) seen face-on, deg C.
 D3_SUN_FACE_ON_C = -234.13
 #: Temperatures used by the scripts, K (D.2 uses 288.15 for the Earth, D.4 uses 288).
 D2_EARTH_K, D3_SUN_K, D4_EARTH_K, SCRIPT_SPACE_K = 288.15, 5780.0, 288.0, 3.0
@@ -43,13 +57,16 @@ TVIS_EARTH_C = -202.4
 
 #: Datasheet output of the TPS 230 vs a full-field blackbody object, sensor at 25 deg C (Table 4).
 TPS230_TABLE_OBJECT_C = np.array([-20, -10, 0, 10, 20, 25, 30, 40, 50, 60, 70, 80, 90, 100, 120], dtype=float)
+#: The datasheet's output at each of those object temperatures, V (Table 4, printed in mV).
 TPS230_TABLE_OUTPUT_V = np.array([-0.94, -0.77, -0.58, -0.36, -0.13, 0.0, 0.13, 0.42, 0.73, 1.06, 1.43, 1.82,
                                   2.24, 2.68, 3.66]) * 1e-3
 
 # ---------------------------------------------------------------- chapter 4 and appendix D.1: noise
 
-#: Preamplifier (LTC6079, non-inverting): GBW and the resistor values of sec. 4.1.
+#: Preamplifier (LTC6079, non-inverting): its gain-bandwidth product, Hz (sec. 4.1, eq. 4.2).
 GBW_HZ = 360e3
+#: The resistor values of sec. 4.1, Ohm: R1 of the photodiode channels, R2 of every channel, R1 of the
+#: TPS channel (gain 1 + R2 / R1, eq. 4.1).
 R1_PHOTODIODE_OHM, R2_OHM, R1_TPS_OHM = 100e3, 330e3, 820.0
 #: Eq. (4.2)'s printed bandwidths, Hz.
 BW_PHOTODIODE_HZ, BW_TPS_HZ = 83721.0, 892.3282
@@ -60,13 +77,15 @@ AMP_CURRENT_A, AMP_CURRENT_TPS_A, AMP_VOLTAGE_V_RTHZ = 350e-12, 50e-12, 18e-9
 R_IN_BPW_OHM, R_IN_EPD_OHM, NOISE_TEMPERATURE_K = 2200.0, 100e3, 338.15
 #: Scripts D.1.1-4: EPD shunt resistance at 5, 25, 45, 65 deg C ("halves every +10 deg C"), Ohm.
 EPD_RSH_OHM = np.array([800, 200, 50, 12.5]) * 1e9
+#: The temperatures of those shunt resistances, deg C.
 EPD_RSH_TEMPERATURE_C = np.array([5.0, 25.0, 45.0, 65.0])
 #: D.1.7-8: the TPS source resistance is the 100 kOhm NTC's R_max1 at the object temperature
 #: (Table 6: 163 900 Ohm at 15 deg C, 968 201 Ohm at -20 deg C), the signals 0.24 mV and 0.94 mV.
 TPS_SCRIPT_CASES = {"0": (163900.0, 0.24e-3), "35": (968201.0, 0.94e-3)}
 
-#: Eq. (4.8) and sec. 4.1's results, V rms (no averaging).
+#: Eq. (4.8)'s result: the BPW channel's total noise, V rms (no averaging).
 EQ48_BPW_NOISE_V = 7.21e-6
+#: Sec. 4.1's results per channel and method, V rms (no averaging).
 CH41_NOISE_V = {"EPD two impedances": 37.529e-6, "EPD NEP": 35.459e-6, "BPW NEP": 7.21e-6, "TPS 0 deg": 8.3e-6,
                 "TPS 35 deg": 48e-6}
 #: LTspice results of sec. 4.2 (not recomputed: the circuit simulation is not part of the package).
@@ -76,6 +95,7 @@ EQ49_SIGNAL_V, EQ410_SNR_DB = 0.5852, 104.2
 
 #: Table C.2, SNR in dB vs angle 0, 5, ..., 85 deg, as printed (typos kept; two garbled cells decoded, see below).
 C2_ANGLE_DEG = np.arange(0.0, 86.0, 5.0)
+#: Table C.2's columns (the keys of :data:`pilsencube.noise.C2_COLUMNS`): SNR at each angle, dB.
 C2_SNR_DB = {
     "EPD albedo 2imp": [75.20, 75.20, 75.12, 74.96, 74.62, 74.27, 73.83, 73.36, 72.85, 72.36, 71.84, 71.20, 70.48,
                         69.67, 68.75, 67.77, 66.68, 65.56],
@@ -101,15 +121,19 @@ C2_TYPOS = {("EPD sun NEP", 10.0): "60.73 dB printed where its neighbours and fo
 # ---------------------------------------------------------------- appendix D.6: the quantisers
 
 #: Thresholds of the MATLAB quantisers at 0, 5, ..., 90 deg, in the units they use (uA, 1e-4 A, mA,
-#: deg C), as printed. Code k = 0 above the first, k = j + 1 within (T_j+1, T_j], k = 19 at or below the last.
+#: deg C), as printed; this one ``kvaepdalb`` (D.6.1), uA. Code k = 0 above the first, k = j + 1 within
+#: (T_j+1, T_j], k = 19 at or below the last.
 #: Lines: kvaepdalb D.6.1 (3382-3493), kvaepdsun D.6.2 (3494-3602), kvabpwalb D.6.3 (3603-3714),
 #: kvabpwsun D.6.4 (3715-3763).
 KVAEPDALB_UA = np.array([1.08, 1.076, 1.068, 1.046, 1.012, 0.9704, 0.9232, 0.874, 0.824, 0.779, 0.733, 0.682,
                          0.627, 0.571, 0.514, 0.459, 0.405, 0.356, 0.311])
+#: ``kvaepdsun`` (D.6.2), uA.
 KVAEPDSUN_UA = np.array([6.18, 6.16, 6.1, 6.0, 5.87, 5.49, 4.76, 3.89, 3.09, 2.29, 1.42, 0.684, 0.309, 0.199,
                          0.119, 0.064, 0.0309, 0.00955, 0.000112])
+#: ``kvabpwalb`` (D.6.3), 1e-4 A.
 KVABPWALB_1E4A = np.array([2.66, 2.66, 2.64, 2.58, 2.5, 2.4, 2.28, 2.16, 2.04, 1.92, 1.81, 1.69, 1.55, 1.41, 1.27,
                            1.13, 1.0, 0.879, 0.77])
+#: ``kvabpwsun`` (D.6.4), mA.
 KVABPWSUN_MA = np.array([1.17, 1.16, 1.15, 1.13, 1.11, 1.04, 0.898, 0.734, 0.583, 0.432, 0.267, 0.129, 0.0583,
                          0.0375, 0.0224, 0.0121, 0.00583, 0.0018, 0.00002])
 
@@ -118,9 +142,13 @@ KVABPWSUN_MA = np.array([1.17, 1.16, 1.15, 1.13, 1.11, 1.04, 0.898, 0.734, 0.583
 #: Script D.5's inputs (lines 29-48) as printed, and as the package reads them (typos fixed):
 #: ``epd3=1,42*10^-6`` (a comma: MATLAB makes it the list [1, 42e-6]), ``epd4=0.97*10^-60`` and
 #: ``bpw4=1.29*10^-40`` (exponents -6 and -4 with a stray 0).
+#: This one: the TPS readings ``tps1`` ... ``tps6``, deg C.
 D5_TPS_C = np.array([9.64, -209.0, -270.0, -243.0, -191.0, -254.0])
+#: Script D.5's EPD readings ``epd1`` ... ``epd6``, A (typos fixed).
 D5_EPD_A = np.array([1.03e-6, 5.9e-6, 1.42e-6, 0.97e-6, 3.3e-7, 5.6e-6])
+#: Script D.5's BPW readings ``bpw1`` ... ``bpw6``, A (typos fixed).
 D5_BPW_A = np.array([2.54e-4, 1.12e-3, 8e-4, 1.29e-4, 8e-5, 1.09e-3])
+#: Script D.5's inputs that carry a typo, as printed.
 D5_TYPOS = {"epd3": "1,42*10^-6", "epd4": "0.97*10^-60", "bpw4": "1.29*10^-40"}
 #: The script's printed result (ch. 6): Sun and Earth angles, deg, and "no error in the Sun's position".
 D5_OUTPUT_DEG = {"ELsunEPD": -67.5, "ELsunBPW": -67.5, "ELalbedoEPD": 2.5, "ELalbedoBPW": 2.5, "AZsunEPD": 107.5,
@@ -200,9 +228,9 @@ CH5 = {
     "elevation table size": (20.0, "entries", "sec. 5.3.5, line 525"),
     "azimuth table entries used (fewer than)": (1024.0, "entries", "sec. 5.3.5, line 525"),
 }
-#: Script D.2's Earth: 27 sensitivity samples at 2.5 deg steps (line 19); D.4's: 136 one-degree samples
-#: of 288 K (lines 13-15).
+#: Script D.2's Earth: 27 sensitivity samples at 2.5 deg steps (line 19).
 D2_EARTH_SAMPLES, D2_SAMPLE_STEP_DEG = 27, 2.5
+#: Script D.4's Earth: 136 one-degree samples of 288 K (lines 13-15).
 D4_EARTH_SAMPLES = 136
 
 #: Sec. 5.3.1-5.3.2's worked examples (lines 474, 499, 501, 503): lit faces (1-6), the angles the text

@@ -25,6 +25,35 @@ def as_float_array(value, name):
     the imaginary part with a warning), strings (numpy parses "1.5" as a number), datetimes and
     timedeltas (numpy reads them as their integer counts), masked arrays with masked values (numpy
     drops the mask), ragged nested lists, objects that are not numbers.
+
+    Parameters
+    ----------
+    value : float or array_like
+        Real numbers, any shape, any unit (the caller's).
+    name : str
+        The argument's name, used in the error message.
+
+    Returns
+    -------
+    ndarray of float
+        ``value`` as float64, the shape of ``value`` (integers and booleans converted; a float array is
+        returned without a copy).
+
+    Raises
+    ------
+    ValueError
+        Naming ``name``: complex values, strings or bytes, datetimes or timedeltas, masked values, ragged
+        lists or objects that are not real numbers.
+
+    Examples
+    --------
+    >>> from pilsencube.geometry import as_float_array
+    >>> as_float_array([1, 2], "x").dtype.name
+    'float64'
+    >>> as_float_array("1.5", "altitude_km")
+    Traceback (most recent call last):
+    ...
+    ValueError: altitude_km must be a real number or an array of them, got str '1.5'
     """
     try:
         if np.ma.isMaskedArray(value) and np.ma.is_masked(value):
@@ -72,6 +101,14 @@ def as_unit_vectors(v, name="v"):
     -----
     Each vector is first divided by its largest component, so any finite non-zero vector is
     normalised exactly: squaring 1e200 or 3e-162 directly would overflow or underflow.
+
+    Examples
+    --------
+    >>> from pilsencube.geometry import as_unit_vectors
+    >>> as_unit_vectors([3.0, 4.0, 0.0]).tolist()
+    [0.6, 0.8, 0.0]
+    >>> as_unit_vectors([[1e200, 0.0, 0.0], [0.0, 3e-162, 0.0]]).tolist()
+    [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
     """
     arr = as_float_array(v, name)
     if arr.ndim == 0 or arr.shape[-1] != 3:
@@ -90,6 +127,26 @@ def normalised_or_nan(v):
 
     Lengths whose square overflows or underflows (1e+-200, subnormals) are divided by their largest
     component first; all others exactly as ``v / |v|``.
+
+    Parameters
+    ----------
+    v : array_like, shape (..., 3)
+        Vectors of any length (dimensionless or any unit), zero and non-finite allowed.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        Unit vectors; rows of NaN where ``v`` has zero length or a component that is not finite.
+
+    See Also
+    --------
+    as_unit_vectors : the same, raising instead of returning NaN.
+
+    Examples
+    --------
+    >>> from pilsencube.geometry import normalised_or_nan
+    >>> normalised_or_nan([[3.0, 0.0, 4.0], [0.0, 0.0, 0.0]]).tolist()
+    [[0.6, 0.0, 0.8], [nan, nan, nan]]
     """
     v = np.asarray(v, dtype=float)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore", under="ignore"):
@@ -109,14 +166,33 @@ def azel_to_vector(az_deg, el_deg):
 
     Parameters
     ----------
-    az_deg, el_deg : array_like
+    az_deg, el_deg : float or array_like
         Azimuth (from face 1 towards face 2; any finite value) and elevation (towards face 5, within
         [-90, 90]), degrees. Broadcast.
 
     Returns
     -------
     ndarray, shape (..., 3)
-        Unit vectors.
+        Unit vectors ``[cos el cos az, cos el sin az, sin el]``, the broadcast shape of the inputs plus 3.
+
+    Raises
+    ------
+    ValueError
+        If an angle is not a real number or not finite, ``el_deg`` is outside [-90, 90], or the two
+        shapes do not broadcast.
+
+    References
+    ----------
+    Karel 2013, sec. 5.3 and fig. 5.3: face 1 at ``[az, el] = [0, 0]``, azimuth towards face 2, face 5
+    at el = +90 deg.
+
+    Examples
+    --------
+    >>> from pilsencube.geometry import azel_to_vector
+    >>> azel_to_vector(90.0, 0.0).round(6).tolist()  # face 2 = +Y
+    [0.0, 1.0, 0.0]
+    >>> azel_to_vector([0.0, 90.0, 180.0], 45.0).shape
+    (3, 3)
     """
     az_deg, el_deg = as_float_array(az_deg, "az_deg"), as_float_array(el_deg, "el_deg")
     if not np.all(np.isfinite(az_deg)):
@@ -137,12 +213,28 @@ def vector_to_azel(v, name="v"):
     Parameters
     ----------
     v : array_like, shape (..., 3)
-        Non-zero direction vectors.
+        Non-zero direction vectors, any length.
+    name : str, optional
+        Argument name used in error messages.
 
     Returns
     -------
-    az_deg : ndarray, in [0, 360)
-    el_deg : ndarray, in [-90, 90]
+    az_deg : ndarray, shape (...)
+        Azimuth, deg, in [0, 360).
+    el_deg : ndarray, shape (...)
+        Elevation, deg, in [-90, 90].
+
+    Raises
+    ------
+    ValueError
+        From :func:`as_unit_vectors`: the last axis is not 3, or a vector is not finite or of zero length.
+
+    Examples
+    --------
+    >>> from pilsencube.geometry import vector_to_azel
+    >>> az, el = vector_to_azel([0.0, -1.0, 1.0])  # between face 4 (-Y) and the top
+    >>> f"az = {float(az):.1f} deg, el = {float(el):.1f} deg"
+    'az = 270.0 deg, el = 45.0 deg'
     """
     u = as_unit_vectors(v, name)
     az = wrap_azimuth_deg(np.degrees(np.arctan2(u[..., 1], u[..., 0])))
@@ -155,6 +247,22 @@ def wrap_azimuth_deg(az_deg):
     """Azimuths wrapped into [0, 360), deg (NaN stays NaN).
 
     ``x % 360`` alone gives 360.0 for a tiny negative x (-1e-15 % 360 rounds to 360.0).
+
+    Parameters
+    ----------
+    az_deg : float or array_like
+        Azimuths, deg, any value.
+
+    Returns
+    -------
+    ndarray
+        The same azimuths in [0, 360) deg, the shape of ``az_deg``.
+
+    Examples
+    --------
+    >>> from pilsencube.geometry import wrap_azimuth_deg
+    >>> wrap_azimuth_deg([-90.0, 360.0, -1e-15, 725.0]).tolist()
+    [270.0, 0.0, 0.0, 5.0]
     """
     az = np.asarray(az_deg, dtype=float) % 360.0
     return np.where(az >= 360.0, 0.0, az)
@@ -166,17 +274,51 @@ def incidence_cosines(v):
     Parameters
     ----------
     v : array_like, shape (..., 3)
+        Directions in the body frame, any non-zero length (normalised here).
 
     Returns
     -------
     ndarray, shape (..., 6)
-        ``n_i . v_hat`` for faces 1..6 (negative: the direction is behind the face).
+        ``n_i . v_hat`` for faces 1..6 (dimensionless; negative: the direction is behind the face).
+
+    Raises
+    ------
+    ValueError
+        From :func:`as_unit_vectors`: the last axis is not 3, or a vector is not finite or of zero length.
+
+    Examples
+    --------
+    >>> from pilsencube.geometry import incidence_cosines
+    >>> incidence_cosines([1.0, 1.0, 0.0]).round(4).tolist()  # between faces 1 and 2
+    [0.7071, 0.7071, -0.7071, -0.7071, 0.0, 0.0]
     """
     return as_unit_vectors(v) @ FACE_NORMALS.T
 
 
 def incidence_angles_deg(v):
-    """Angle of incidence from each face normal, degrees in [0, 180], shape (..., 6)."""
+    """Angle of incidence from each face normal, degrees in [0, 180], shape (..., 6).
+
+    Parameters
+    ----------
+    v : array_like, shape (..., 3)
+        Directions in the body frame, any non-zero length.
+
+    Returns
+    -------
+    ndarray, shape (..., 6)
+        ``arccos(n_i . v_hat)`` for faces 1..6, deg.
+
+    Raises
+    ------
+    ValueError
+        From :func:`as_unit_vectors`: the last axis is not 3, or a vector is not finite or of zero length.
+
+    Examples
+    --------
+    >>> from pilsencube.geometry import incidence_angles_deg
+    >>> incidence_angles_deg([1.0, 1.0, 0.0]).round(1).tolist()
+    [45.0, 45.0, 135.0, 135.0, 90.0, 90.0]
+    """
     return np.degrees(np.arccos(np.clip(incidence_cosines(v), -1.0, 1.0)))
 
 
@@ -187,6 +329,14 @@ def cube_rotations():
     -------
     ndarray, shape (24, 3, 3)
         Signed permutation matrices with determinant +1; the identity first.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.geometry import cube_rotations
+    >>> rotations = cube_rotations()
+    >>> rotations.shape, bool(np.array_equal(rotations[0], np.eye(3)))
+    ((24, 3, 3), True)
     """
     mats = []
     for perm in permutations(range(3)):
@@ -212,6 +362,19 @@ def face_permutation(rotation):
     ndarray of int, shape (6,)
         ``perm[j] = i`` (0-based) when ``rotation @ n_j = n_i``. If every scene vector is rotated
         by ``rotation``, face ``perm[j]`` then reads what face ``j`` read before.
+
+    Raises
+    ------
+    ValueError
+        If ``rotation`` is not of shape (3, 3), or does not map every face normal onto a face normal.
+
+    Examples
+    --------
+    A quarter turn about +X (face 1) takes face 2 (+Y) to the top, face 5 (+Z):
+
+    >>> from pilsencube.geometry import cube_rotations, face_permutation
+    >>> (face_permutation(cube_rotations()[1]) + 1).tolist()  # 1-based faces
+    [1, 6, 3, 5, 2, 4]
     """
     r = np.asarray(rotation, dtype=float)
     if r.shape != (3, 3):
@@ -264,6 +427,17 @@ def body_vectors(sun_az_deg, sun_el_deg, yaw_deg, pitch_deg, roll_deg):
     ValueError
         Naming the angle: not a real number, not finite, ``sun_el_deg`` outside [-90, 90], or shapes that
         do not broadcast.
+
+    Examples
+    --------
+    Yawed by 90 deg, the cube sees a Sun on the reference +X axis at its -Y face (face 4):
+
+    >>> from pilsencube.geometry import body_vectors
+    >>> sun, nadir, rotation = body_vectors(0.0, 0.0, 90.0, 0.0, 0.0)
+    >>> (sun.round(6) + 0.0).tolist(), (nadir.round(6) + 0.0).tolist()
+    ([0.0, -1.0, 0.0], [0.0, 0.0, -1.0])
+    >>> body_vectors([0.0, 30.0], 20.0, 0.0, 0.0, 0.0)[0].shape
+    (2, 3)
     """
     names = ("sun_az_deg", "sun_el_deg", "yaw_deg", "pitch_deg", "roll_deg")
     values = [as_float_array(a, name) for a, name in zip((sun_az_deg, sun_el_deg, yaw_deg, pitch_deg, roll_deg), names)]
@@ -311,6 +485,12 @@ def angle_between_deg(u, v):
     ------
     ValueError
         If ``u`` or ``v`` is not real numbers or their last axis is not 3.
+
+    Examples
+    --------
+    >>> from pilsencube.geometry import angle_between_deg
+    >>> angle_between_deg([1.0, 0.0, 0.0], [[1.0, 1.0, 0.0], [0.0, 0.0, 2.0]]).round(6).tolist()
+    [45.0, 90.0]
     """
     u, v = as_float_array(u, "u"), as_float_array(v, "v")
     for name, value in (("u", u), ("v", v)):

@@ -45,6 +45,14 @@ def book_style(svg=True):
     -------
     dict
         The rcParams that were set.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> style = plotting.book_style(svg=False)
+    >>> style["figure.figsize"], plt.rcParams["xtick.labelsize"]  # in, pt
+    ((6.9, 4.0), 9.0)
     """
     plt.rcParams.update(BOOK_RC)
     if svg:
@@ -66,7 +74,36 @@ def _axes(ax, **subplot_kw):
 
 
 def blackbody_curves(ax=None, title=""):
-    """Spectral exitance of the Sun's photosphere and of the Earth (thesis fig. A.1), log-log."""
+    """Spectral exitance of the Sun's photosphere and of the Earth (thesis fig. A.1), log-log.
+
+    Planck's law times pi at :data:`pilsencube.constants.SUN_TEMPERATURE_K` and
+    :data:`pilsencube.constants.EARTH_TEMPERATURE_K`, 0.1-100 µm, in W m⁻² µm⁻¹.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; default a new figure of the book's width (:data:`BOOK_WIDTH_IN`).
+    title : str, optional
+        The axes' title.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        Wavelength (µm) against spectral exitance (W m⁻² µm⁻¹), both logarithmic.
+
+    References
+    ----------
+    Karel 2013, appendix A.1 and fig. A.1.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> ax = plotting.blackbody_curves(title="Planck")
+    >>> [line.get_label() for line in ax.get_lines()]
+    ['Sun, 5772 K', 'Earth, 288 K']
+    >>> plt.close(ax.figure)
+    """
     ax = _axes(ax)
     ax.set_title(title)
     lam = np.geomspace(0.1e-6, 100e-6, 800)
@@ -81,7 +118,36 @@ def blackbody_curves(ax=None, title=""):
 
 
 def am0_with_bands(ax=None, title=""):
-    """The AM0 spectrum used by the package, a 5772 K blackbody at 1 AU, and each detector's relative response."""
+    """The AM0 spectrum used by the package, a 5772 K blackbody at 1 AU, and each detector's relative response.
+
+    The spectrum (W m⁻² nm⁻¹) over 0.2-20 µm on the left axis; each detector's spectral response,
+    normalised to its peak, shaded on a second axis (dimensionless).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; default a new figure of the book's width (:data:`BOOK_WIDTH_IN`).
+    title : str, optional
+        The axes' title.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The spectrum's axes (its twin holds the responses).
+
+    References
+    ----------
+    ASTM G173-03 (the AM0 spectrum); Karel 2013, ch. 2 and 3.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> ax = plotting.am0_with_bands()
+    >>> len(ax.figure.axes), ax.get_ylabel()
+    (2, 'spectral irradiance (W m⁻² nm⁻¹)')
+    >>> plt.close(ax.figure)
+    """
     ax = _axes(ax)
     ax.set_title(title)
     lam, e = am0_spectrum()
@@ -105,7 +171,34 @@ def am0_with_bands(ax=None, title=""):
 
 
 def spectral_responses(axes=None):
-    """Three stacked panels: each detector's spectral response curve with the datasheet points it was built from."""
+    """Three stacked panels: each detector's spectral response curve with the datasheet points it was built from.
+
+    EPD-365 and BPW 21 responsivity (A/W) against wavelength (nm); the TPS 230's filter transmittance
+    (dimensionless) against wavelength (µm).
+
+    Parameters
+    ----------
+    axes : sequence of 3 matplotlib.axes.Axes, optional
+        Axes to draw on; default a new figure of three stacked axes (then laid out tightly).
+
+    Returns
+    -------
+    sequence of matplotlib.axes.Axes
+        The three axes: EPD-365, BPW 21, TPS 230.
+
+    References
+    ----------
+    The EPD-365, BPW 21 and TPS 230 datasheets (Karel 2013, ch. 3 and appendix B).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> axes = plotting.spectral_responses()
+    >>> [ax.get_ylabel() for ax in axes]
+    ['responsivity (A/W)', 'responsivity (A/W)', 'filter transmittance (dimensionless)']
+    >>> plt.close(axes[0].figure)
+    """
     made = axes is None
     if made:
         _, axes = plt.subplots(3, 1, figsize=(BOOK_WIDTH_IN, 8.5))
@@ -134,7 +227,34 @@ def spectral_responses(axes=None):
 
 
 def angular_responses(ax=None, title=""):
-    """Datasheet angular responses of the three detectors, and Table C.1's Sun column normalised."""
+    """Datasheet angular responses of the three detectors, and Table C.1's Sun column normalised.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; default a new figure of the book's width (:data:`BOOK_WIDTH_IN`).
+    title : str, optional
+        The axes' title.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        Angle of incidence (deg) against relative sensitivity (dimensionless): three datasheet curves
+        and Table C.1's EPD and BPW Sun columns over their 0 deg value (markers).
+
+    References
+    ----------
+    Karel 2013, Table C.1; the EPD-365, BPW 21 and TPS 230 datasheets (appendix B).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> ax = plotting.angular_responses()
+    >>> len(ax.get_lines()), ax.get_xlabel()
+    (5, 'angle of incidence (°)')
+    >>> plt.close(ax.figure)
+    """
     ax = _axes(ax)
     ax.set_title(title)
     angle = np.linspace(0, 90, 181)
@@ -142,7 +262,8 @@ def angular_responses(ax=None, title=""):
         ax.plot(angle, d.relative_sensitivity(angle), color=COLORS[key], label=f"{d.name} (datasheet)")
     for name, marker in (("EPD", "o"), ("BPW", "s")):
         column = td.C1_CURRENT_A[(name, "sun")]
-        ax.plot(td.C1_ANGLE_DEG, column / column[0], marker, mfc="none", color="k", label=f"Table C.1 {name} Sun / I(0°)")
+        ax.plot(td.C1_ANGLE_DEG, column / column[0], marker, mfc="none", color="k",
+                label=f"Table C.1 {name} Sun / I(0°)")
     ax.set_xlabel("angle of incidence (°)")
     ax.set_ylabel("relative sensitivity (dimensionless)")
     ax.legend(fontsize=9)
@@ -151,7 +272,37 @@ def angular_responses(ax=None, title=""):
 
 
 def currents_vs_angle(thesis, physical, ax=None, title=""):
-    """One detector and source: Table C.1 (thesis) and the physical model, currents vs angle, log scale."""
+    """One detector and source: Table C.1 (thesis) and the physical model, currents vs angle, log scale.
+
+    Parameters
+    ----------
+    thesis, physical : array_like, shape (19,)
+        Currents at Table C.1's angles 0, 5, ..., 90 deg, A (NaN or 0: a gap on the log axis).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; default a new figure of the book's width (:data:`BOOK_WIDTH_IN`).
+    title : str, optional
+        The axes' title.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+
+    References
+    ----------
+    Karel 2013, Table C.1 (figs. 3.1-3.4).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> from pilsencube import thesis_data as td
+    >>> from pilsencube.reproduce import c1_physical_currents_A
+    >>> key = ("EPD", "albedo")
+    >>> ax = plotting.currents_vs_angle(td.C1_CURRENT_A[key], c1_physical_currents_A()[key], title="EPD albedo")
+    >>> ax.get_ylabel(), ax.get_yscale()
+    ('current (A)', 'log')
+    >>> plt.close(ax.figure)
+    """
     ax = _axes(ax)
     ax.semilogy(td.C1_ANGLE_DEG, thesis, "o-", color=COLORS["thesis"], ms=4, label="thesis (Table C.1)")
     ax.semilogy(td.C1_ANGLE_DEG, physical, "s-", color=COLORS["physical"], ms=4, label="physical model")
@@ -164,13 +315,40 @@ def currents_vs_angle(thesis, physical, ax=None, title=""):
 
 
 def tps_calibration_curve(ax=None, title=""):
-    """The TPS 230 datasheet output table (thesis fig. 3.5) and the package's calibrated radiometric curve."""
+    """The TPS 230 datasheet output table (thesis fig. 3.5) and the package's calibrated radiometric curve.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; default a new figure of the book's width (:data:`BOOK_WIDTH_IN`).
+    title : str, optional
+        The axes' title.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        Object temperature -60...140 deg C against the output, mV (sensor at 25 deg C).
+
+    References
+    ----------
+    Karel 2013, fig. 3.5 and appendix B.1 (the TPS 230 datasheet's table).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> ax = plotting.tps_calibration_curve()
+    >>> ax.get_xlabel(), ax.get_ylabel()
+    ('object temperature (°C)', 'output (mV)')
+    >>> plt.close(ax.figure)
+    """
     ax = _axes(ax)
     ax.set_title(title)
     t_c = np.linspace(-60, 140, 201)
     ax.plot(t_c, det.tps_output_V(det.tps_band_radiance(t_c + 273.15)) * 1e3, color=COLORS["physical"],
             label="radiometric model (calibrated)")
-    ax.plot(td.TPS230_TABLE_OBJECT_C, td.TPS230_TABLE_OUTPUT_V * 1e3, "ko", ms=4, label="datasheet table (sensor 25 °C)")
+    ax.plot(td.TPS230_TABLE_OBJECT_C, td.TPS230_TABLE_OUTPUT_V * 1e3, "ko", ms=4,
+            label="datasheet table (sensor 25 °C)")
     ax.set_xlabel("object temperature (°C)")
     ax.set_ylabel("output (mV)")
     ax.legend()
@@ -179,7 +357,39 @@ def tps_calibration_curve(ax=None, title=""):
 
 
 def tps_apparent_temperature(angle_deg, thesis_C, physical_C, ax=None, title=""):
-    """Apparent Earth temperature seen by the TPS vs the face's angle from nadir (thesis fig. 5.2)."""
+    """Apparent Earth temperature seen by the TPS vs the face's angle from nadir (thesis fig. 5.2).
+
+    Parameters
+    ----------
+    angle_deg : array_like, shape (K,)
+        Angles between the face normal and nadir, deg.
+    thesis_C, physical_C : array_like, shape (K,)
+        Apparent temperatures of the thesis's model (script D.4) and of the physical model, deg C.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; default a new figure of the book's width (:data:`BOOK_WIDTH_IN`).
+    title : str, optional
+        The axes' title.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The two curves and the thesis's ``TvisEarth`` (-202.4 deg C, dotted).
+
+    References
+    ----------
+    Karel 2013, fig. 5.2 and script D.4.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> from pilsencube.detectors import script_d4_curve_C
+    >>> angle, curve = script_d4_curve_C()
+    >>> ax = plotting.tps_apparent_temperature(angle[:181], curve[:181], curve[:181] + 5.0)
+    >>> [line.get_label() for line in ax.get_lines()]
+    ['thesis (script D.4)', 'physical model', 'TvisEarth (thesis)']
+    >>> plt.close(ax.figure)
+    """
     ax = _axes(ax)
     ax.set_title(title)
     ax.plot(angle_deg, thesis_C, color=COLORS["thesis"], label="thesis (script D.4)")
@@ -193,15 +403,41 @@ def tps_apparent_temperature(angle_deg, thesis_C, physical_C, ax=None, title="")
 
 
 def noise_budget_bars(budgets, ax=None, terms=None, title=""):
-    """Horizontal stacked bars: each bar one budget, its length the total rms noise (uV), each segment
-    a term's share of the total variance.
+    """Horizontal stacked bars of noise budgets: each bar's length the total rms noise, segments its terms.
+
+    Each bar is one budget, its length the total rms noise (µV), each segment a term's share of the
+    total variance; the total is printed at the bar's end.
 
     Parameters
     ----------
     budgets : dict
         Label -> a :func:`pilsencube.noise.noise_budget` result (term -> rms V).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; default a new figure of the book's width (:data:`BOOK_WIDTH_IN`).
     terms : sequence of str, optional
-        The terms to stack (default ``pilsencube.noise.TERMS``).
+        The terms to stack (default ``pilsencube.noise.TERMS``, that is
+        :data:`pilsencube.electronics.NOISE_TERMS`).
+    title : str, optional
+        The axes' title.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        One bar per budget (top to bottom in the order given), the legend below the axes.
+
+    References
+    ----------
+    Karel 2013, sec. 4.1, eq. (4.6) (the thesis's budget; the corrected one adds shot and ADC noise).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import noise, plotting
+    >>> budgets = {name: noise.noise_budget(name, convention="thesis") for name in ("EPD", "BPW")}
+    >>> ax = plotting.noise_budget_bars(budgets)
+    >>> [t.get_text() for t in ax.texts]  # the totals, uV
+    [' 37.5 µV', ' 7.21 µV']
+    >>> plt.close(ax.figure)
     """
     terms = TERMS if terms is None else terms
     if ax is None:
@@ -228,7 +464,34 @@ def noise_budget_bars(budgets, ax=None, terms=None, title=""):
 def adc_voltage_vs_angle(angle_deg, curves, reference_V, ax=None, title=""):
     """Voltage at the ADC against angle for several signal paths, with the ADC's range shaded (grey).
 
-    ``curves`` maps a label to ``(volts, style)`` or ``(volts, style, color)``.
+    Parameters
+    ----------
+    angle_deg : array_like, shape (K,)
+        Angles, deg.
+    curves : dict
+        Label -> ``(volts, style)`` or ``(volts, style, color)``: voltages at ``angle_deg`` (V, shape
+        (K,)), a matplotlib format string and, optionally, a colour.
+    reference_V : float
+        The ADC's full scale, V (its range 0...reference_V is shaded).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; default a new figure of the book's width (:data:`BOOK_WIDTH_IN`).
+    title : str, optional
+        The axes' title.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> angle = np.arange(0.0, 91.0, 5.0)
+    >>> ax = plotting.adc_voltage_vs_angle(angle, {"cosine": (3.0 * np.cos(np.radians(angle)), "-")}, 2.5)
+    >>> ax.get_ylabel(), ax.get_legend().get_texts()[-1].get_text()
+    ('voltage at the ADC (V)', 'ADC range')
+    >>> plt.close(ax.figure)
     """
     ax = _axes(ax)
     for label, (volts, style, *color) in curves.items():
@@ -255,7 +518,28 @@ _CUBE_VERTS = {  # face number -> its four corners, counter-clockwise seen from 
 
 
 def face_colors(sun_level, albedo_level, ir_level):
-    """RGB per face: the Sun's share in yellow, albedo in blue, Earth infrared in red, each 0...1."""
+    """RGB per face: the Sun's share in yellow, albedo in blue, Earth infrared in red, each 0...1.
+
+    Light grey where nothing is lit; the three colours add (clipped to 1).
+
+    Parameters
+    ----------
+    sun_level, albedo_level, ir_level : float or array_like, shape (..., 6)
+        Each face's level of each source, 0...1 (clipped), broadcast together.
+
+    Returns
+    -------
+    ndarray, shape (..., 6, 3)
+        RGB colours, 0...1 (the broadcast shape of the levels plus 3).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube import plotting
+    >>> colors = plotting.face_colors([1, 0, 0, 0, 0, 0], [0, 1, 0, 0, 0, 0], 0)
+    >>> colors.shape, colors[0].tolist(), colors[2].tolist()
+    ((6, 3), [1.0, 0.85, 0.1], [0.93, 0.93, 0.93])
+    """
     sun = np.clip(np.asarray(sun_level, float), 0, 1)[..., None] * np.array([1.0, 0.85, 0.1])
     alb = np.clip(np.asarray(albedo_level, float), 0, 1)[..., None] * np.array([0.2, 0.45, 1.0])
     ir = np.clip(np.asarray(ir_level, float), 0, 1)[..., None] * np.array([0.85, 0.15, 0.1])
@@ -271,17 +555,43 @@ def draw_cube(ax, colors=None, sun=None, nadir=None, earth_radius_deg=None, rota
     Parameters
     ----------
     ax : mpl_toolkits.mplot3d.Axes3D
-    colors : (6, 3) array, optional
-        Face colours (see :func:`face_colors`).
-    sun, nadir : (3,) arrays, optional
-        Body-frame directions, drawn as arrows (orange: Sun, blue: nadir).
+        Axes to draw on (``fig.add_subplot(projection="3d")``).
+    colors : array_like, shape (6, 3), optional
+        Face colours, RGB 0...1 (see :func:`face_colors`); default light grey.
+    sun, nadir : array_like, shape (3,), optional
+        Body-frame directions (any length), drawn as arrows (orange: Sun, blue: nadir).
     earth_radius_deg : float, optional
-        Draw the Earth's disk edge around the nadir arrow.
-    rotation : (3, 3) array, optional
+        The Earth's angular radius, deg: draw the Earth's disk edge around the nadir arrow
+        (:func:`earth_edge`).
+    rotation : array_like, shape (3, 3), optional
         Body-to-display rotation (identity: body axes as drawn).
-    view : (elev, azim) in deg, optional
-        Camera direction (``Axes3D.view_init``). Given it, the labels of the three faces turned away
-        from the viewer are drawn in grey outside the cube, so that all six faces are named.
+    labels : bool
+        Number the faces 1-6.
+    title : str, optional
+        The axes' title.
+    view : (float, float), optional
+        Camera direction ``(elev, azim)``, deg (``Axes3D.view_init``). Given it, the labels of the three
+        faces turned away from the viewer are drawn in grey outside the cube, so that all six faces are
+        named.
+
+    Returns
+    -------
+    mpl_toolkits.mplot3d.Axes3D
+        ``ax``, limits -1.2...1.2 on each axis (the cube has edge 1), equal aspect.
+
+    References
+    ----------
+    Karel 2013, sec. 5.3.1 and fig. 5.3 (faces 1-6; face 1 = +X, 2 = +Y, 5 = +Z).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> fig = plt.figure()
+    >>> ax = plotting.draw_cube(fig.add_subplot(projection="3d"), sun=[1.0, 1.0, 0.5], view=(20, 30))
+    >>> sorted(t.get_text() for t in ax.texts)
+    ['1', '2', '3', '4', '5', '6', 'Sun']
+    >>> plt.close(fig)
     """
     r = np.eye(3) if rotation is None else np.asarray(rotation)
     colors = np.full((6, 3), 0.9) if colors is None else np.asarray(colors)
@@ -320,7 +630,32 @@ def draw_cube(ax, colors=None, sun=None, nadir=None, earth_radius_deg=None, rota
 
 
 def earth_edge(nadir, earth_radius_deg, radius=1.3, points=90):
-    """Points (points, 3) on the Earth's apparent edge: a circle ``earth_radius_deg`` around nadir."""
+    """Points on the Earth's apparent edge: a circle ``earth_radius_deg`` around nadir.
+
+    Parameters
+    ----------
+    nadir : array_like, shape (3,)
+        Direction of nadir (any length, not zero).
+    earth_radius_deg : float
+        The Earth's angular radius, deg (:func:`pilsencube.earth.angular_radius_deg`).
+    radius : float
+        Distance of the points from the origin, in the plot's units (the cube has edge 1).
+    points : int
+        Points on the circle (the first and the last coincide).
+
+    Returns
+    -------
+    ndarray, shape (points, 3)
+        Points each ``earth_radius_deg`` from nadir, at distance ``radius``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube import plotting
+    >>> edge = plotting.earth_edge([0.0, 0.0, -1.0], 66.05, points=8)
+    >>> edge.shape, round(float(np.degrees(np.arccos(-edge[0, 2] / 1.3))), 2)  # deg from nadir
+    ((8, 3), 66.05)
+    """
     n = np.asarray(nadir, float) / np.linalg.norm(nadir)
     a = np.cross(n, [1, 0, 0] if abs(n[0]) < 0.9 else [0, 1, 0])
     a /= np.linalg.norm(a)
@@ -331,7 +666,45 @@ def earth_edge(nadir, earth_radius_deg, radius=1.3, points=90):
 
 
 def quantization_staircase(quantizer, curve_angle_deg, curve_values, ax=None, log=False, title=""):
-    """A detector's reading against angle with its 5 deg thresholds and the codes they give."""
+    """A detector's reading against angle with its 5 deg thresholds and the codes they give.
+
+    Parameters
+    ----------
+    quantizer : pilsencube.quantize.Quantizer
+        Its 19 thresholds are drawn as grey lines; its codes of ``curve_values`` as a red staircase on a
+        second axis (code k, 0...19).
+    curve_angle_deg : array_like, shape (K,)
+        Angles, deg.
+    curve_values : array_like, shape (K,)
+        Readings at those angles, in the quantiser's unit (A, or deg C for the TPS).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; default a new figure of the book's width (:data:`BOOK_WIDTH_IN`).
+    log : bool
+        Logarithmic reading axis (thresholds at or below 0 then not drawn).
+    title : str, optional
+        The axes' title (default the quantiser's name).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The reading's axes (its twin holds the codes).
+
+    References
+    ----------
+    Karel 2013, sec. 5.3.4 (5 deg steps, 20 states) and appendix D.6.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import detectors, plotting, quantize
+    >>> angle = np.linspace(0.0, 90.0, 91)
+    >>> current = detectors.thesis_current_A("EPD", "sun", angle)
+    >>> ax = plotting.quantization_staircase(quantize.THESIS_QUANTIZERS["epd_sun"], angle, current, log=True)
+    >>> ax.get_title(), ax.get_ylabel()
+    ('kvaepdsun', 'reading (A)')
+    >>> plt.close(ax.figure)
+    """
     ax = _axes(ax)
     plot = ax.semilogy if log else ax.plot
     plot(curve_angle_deg, curve_values, color="k", lw=1.2, label="reading")
@@ -352,7 +725,36 @@ def quantization_staircase(quantizer, curve_angle_deg, curve_values, ax=None, lo
 
 
 def error_map(az_deg, el_deg, error_deg, ax=None, vmax=45.0, title=""):
-    """Angular error (colour) over the true direction's azimuth and elevation; undetermined as grey crosses."""
+    """Angular error (colour) over the true direction's azimuth and elevation; undetermined as grey crosses.
+
+    Parameters
+    ----------
+    az_deg, el_deg : ndarray, shape (N,)
+        True azimuth (0...360) and elevation (-90...90) of each scene's direction, deg.
+    error_deg : ndarray, shape (N,)
+        Angular error there, deg (NaN: undetermined).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; default a new figure of the book's width (:data:`BOOK_WIDTH_IN`).
+    vmax : float
+        Top of the colour scale, deg.
+    title : str, optional
+        The axes' title.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The scatter plot (a colour bar beside it, in the same figure).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> ax = plotting.error_map(np.array([0.0, 90.0]), np.array([0.0, 45.0]), np.array([1.5, np.nan]))
+    >>> len(ax.figure.axes), ax.get_legend().get_texts()[0].get_text()  # the map and its colour bar
+    (2, 'undetermined')
+    >>> plt.close(ax.figure)
+    """
     ax = _axes(ax)
     ok = np.isfinite(error_deg)
     sc = ax.scatter(az_deg[ok], el_deg[ok], c=error_deg[ok], s=6, cmap="viridis", vmin=0, vmax=vmax)
@@ -382,13 +784,29 @@ def flowchart(steps, ax=None, title="", fontsize=9.0):
         the "no" branch ends at "skip"); with ``rejoin`` the "no" box leads back into the main column
         two steps further down.
     ax : matplotlib.axes.Axes, optional
+        Axes to draw on; default a new figure of the book's width.
     title : str
+        The axes' title.
     fontsize : float
         Font size of every step, pt.
 
     Returns
     -------
     matplotlib.axes.Axes
+        Without coordinates (a diagram: no units).
+
+    References
+    ----------
+    Karel 2013, appendix E (the flow charts E.1-E.3 the book draws with it).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> ax = plotting.flowchart([("read tps1...tps6", "box"), ("above -202.4 degC?", "decision", "not the Earth")])
+    >>> [t.get_text() for t in ax.texts if t.get_text()]  # the arrows are empty annotations
+    ['read tps1...tps6', 'above -202.4 degC?', 'no', 'not the Earth']
+    >>> plt.close(ax.figure)
     """
     ax = _axes(ax)
     n = len(steps)
@@ -452,15 +870,31 @@ def _earth_only_tps_C(angle_deg, model):
 def earth_angular_diameter(altitude_km=None, ax=None):
     """The Earth's apparent (angular) diameter against altitude, with the thesis's "about 130 deg".
 
+    The curve is 2 asin(R / (R + h)) (:func:`pilsencube.earth.angular_radius_deg`).
+
     Parameters
     ----------
     altitude_km : array_like, optional
         Altitudes, km (default 200...2000 km).
     ax : matplotlib.axes.Axes, optional
+        Axes to draw on (the figure returned is its figure); default a new figure of the book's width.
 
     Returns
     -------
     matplotlib.figure.Figure
+
+    References
+    ----------
+    Karel 2013, ch. 2 and sec. 5.2 (the Earth spans about 130 deg from a low orbit).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> fig = plotting.earth_angular_diameter([400.0, 600.0, 800.0])
+    >>> [round(float(y), 1) for y in fig.axes[0].get_lines()[0].get_ydata()]  # deg
+    [140.4, 132.1, 125.4]
+    >>> plt.close(fig)
     """
     altitude = np.linspace(200, 2000, 200) if altitude_km is None else np.asarray(altitude_km, dtype=float)
     fig, ax = _figure(ax, (BOOK_WIDTH_IN, 3.5))
@@ -483,6 +917,7 @@ def view_factors(altitudes_km=(400.0, 600.0, 1000.0), angle_deg=None, ax=None):
     angle_deg : array_like, optional
         Angles between the face normal and nadir, deg (default 0...180 in 0.5 deg steps).
     ax : matplotlib.axes.Axes, optional
+        Axes to draw on (the figure returned is its figure); default a new figure of the book's width.
 
     Returns
     -------
@@ -491,6 +926,20 @@ def view_factors(altitudes_km=(400.0, 600.0, 1000.0), angle_deg=None, ax=None):
     See Also
     --------
     pilsencube.earth.plate_sphere_view_factor
+
+    References
+    ----------
+    J. R. Howell, R. Siegel, M. P. Menguc, *Thermal Radiation Heat Transfer* (differential planar
+    element to sphere).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> fig = plotting.view_factors([600.0], angle_deg=[0.0, 90.0, 180.0])
+    >>> [round(float(f), 3) for f in fig.axes[0].get_lines()[0].get_ydata()]  # dimensionless
+    [0.835, 0.249, 0.0]
+    >>> plt.close(fig)
     """
     theta = np.linspace(0, 180, 361) if angle_deg is None else np.asarray(angle_deg, dtype=float)
     fig, ax = _figure(ax, (BOOK_WIDTH_IN, 3.5))
@@ -522,7 +971,20 @@ def albedo_and_earth_ir(altitude_km=None, angle_deg=None, tilt_altitude_km=600.0
     Returns
     -------
     matplotlib.figure.Figure
-        Two stacked axes.
+        Two stacked axes, irradiance in W/m².
+
+    References
+    ----------
+    Karel 2013, eq. (3.2) (the albedo of a whole lit disk, albedo 0.3) and ch. 2 (the Earth at 288 K).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> fig = plotting.albedo_and_earth_ir(altitude_km=[400.0, 600.0], angle_deg=[0.0, 90.0])
+    >>> [ax.get_title() for ax in fig.axes]
+    ['A face looking straight down', 'A face tilted from nadir, 600 km']
+    >>> plt.close(fig)
     """
     altitude = np.linspace(200, 2000, 200) if altitude_km is None else np.asarray(altitude_km, dtype=float)
     theta = np.linspace(0, 180, 361) if angle_deg is None else np.asarray(angle_deg, dtype=float)
@@ -549,9 +1011,11 @@ def albedo_and_earth_ir(altitude_km=None, angle_deg=None, tilt_altitude_km=600.0
         sun = np.cos(z) * -toward_nadir + np.sin(z) * side
         axes[1].plot(theta, earth.albedo_irradiance_W_m2(sun, toward_nadir, tilt_altitude_km)[:, 0],
                      label=f"physical, {label}")
-    axes[1].plot(theta, earth.albedo_irradiance_W_m2(-toward_nadir, toward_nadir, tilt_altitude_km, model="uniform")[:, 0],
+    axes[1].plot(theta,
+                 earth.albedo_irradiance_W_m2(-toward_nadir, toward_nadir, tilt_altitude_km, model="uniform")[:, 0],
                  "k--", label="thesis: whole disk lit")
-    axes[1].plot(theta, earth.earth_ir_irradiance_W_m2(theta, tilt_altitude_km), color="tab:red", label="Earth IR, 288 K")
+    axes[1].plot(theta, earth.earth_ir_irradiance_W_m2(theta, tilt_altitude_km), color="tab:red",
+                 label="Earth IR, 288 K")
     axes[1].set_xlabel("angle between face normal and nadir (°)")
     axes[1].set_ylabel("irradiance (W/m²)")
     axes[1].set_title(f"A face tilted from nadir, {tilt_altitude_km:.0f} km")
@@ -575,6 +1039,19 @@ def table_c1_currents(physical=None):
     -------
     matplotlib.figure.Figure
         Four stacked axes: EPD albedo, EPD Sun, BPW albedo, BPW Sun.
+
+    References
+    ----------
+    Karel 2013, Table C.1 and figs. 3.1-3.4.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> fig = plotting.table_c1_currents()
+    >>> [ax.get_title() for ax in fig.axes]
+    ['EPD albedo', 'EPD sun', 'BPW albedo', 'BPW sun']
+    >>> plt.close(fig)
     """
     physical = c1_physical_currents_A() if physical is None else physical
     fig, axes = plt.subplots(4, 1, figsize=(BOOK_WIDTH_IN, 11))  # stacked: each panel the column's width
@@ -603,10 +1080,24 @@ def table_c2_snr(recomputed=None, ax=None):
     recomputed : dict, optional
         Column -> SNR at Table C.2's angles, dB (default :func:`pilsencube.noise.table_c2_snr_db`).
     ax : matplotlib.axes.Axes, optional
+        Axes to draw on (the figure returned is its figure); default a new figure of the book's width.
 
     Returns
     -------
     matplotlib.figure.Figure
+
+    References
+    ----------
+    Karel 2013, Table C.2 and scripts D.1.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> fig = plotting.table_c2_snr()
+    >>> fig.axes[0].get_ylabel(), len(fig.axes[0].get_legend().get_texts())  # one entry per column
+    ('SNR (dB)', 6)
+    >>> plt.close(fig)
     """
     c2 = noise.table_c2_snr_db() if recomputed is None else recomputed
     fig, ax = _figure(ax, (BOOK_WIDTH_IN, 4.5))
@@ -637,11 +1128,26 @@ def thesis_circuit_adc_voltage(angle_deg=SWEEP_90_DEG, currents=None, electronic
         ``(detector, source) -> currents`` at ``angle_deg``, A (default: the physical model's,
         :func:`pilsencube.reproduce.c1_physical_currents_A`).
     electronics : pilsencube.electronics.Electronics
+        The circuit (default the thesis's).
 
     Returns
     -------
     matplotlib.figure.Figure
         Three stacked axes: EPD, BPW (symlog voltage), TPS.
+
+    References
+    ----------
+    Karel 2013, sec. 4.1, eqs. (4.1)-(4.2) (G = 1 + R2/R1) and appendix B (the detectors' datasheets).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> fig = plotting.thesis_circuit_adc_voltage(np.arange(0.0, 91.0, 15.0))
+    >>> [ax.get_title() for ax in fig.axes]
+    ['EPD, thesis circuit', 'BPW, thesis circuit', 'TPS, thesis circuit']
+    >>> plt.close(fig)
     """
     angle = np.asarray(angle_deg, dtype=float)
     currents = c1_physical_currents_A(angle) if currents is None else currents
@@ -655,7 +1161,8 @@ def thesis_circuit_adc_voltage(angle_deg=SWEEP_90_DEG, currents=None, electronic
         adc_voltage_vs_angle(angle, curves, electronics.adc.reference_V, ax=ax, title=f"{name}, thesis circuit")
         ax.set_yscale("symlog", linthresh=1e-2)
     tps_out = det.tps_output_for_temperature_V(_earth_only_tps_C(angle, "physical"))
-    adc_voltage_vs_angle(angle, {"TPS, Earth at that angle from the normal": (electronics.tps.adc_voltage_V(tps_out), "-")},
+    adc_voltage_vs_angle(angle,
+                         {"TPS, Earth at that angle from the normal": (electronics.tps.adc_voltage_V(tps_out), "-")},
                          electronics.adc.reference_V, ax=axes[2], title="TPS, thesis circuit")
     fig.tight_layout()
     return fig
@@ -677,6 +1184,18 @@ def proposed_circuit(electronics, angle_deg=SWEEP_90_DEG, currents=None):
     -------
     matplotlib.figure.Figure
         Two stacked axes: SNR of one averaged reading (dB), voltage at the ADC (V).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import pilsencube as pc
+    >>> from pilsencube import electronics, plotting
+    >>> readings = pc.simulate(pc.Scene(sun=[1.0, 0.0, 0.0], nadir=[-1.0, 0.0, 0.0]))
+    >>> fig = plotting.proposed_circuit(electronics.electronics_for(readings), np.arange(0.0, 91.0, 15.0))
+    >>> [ax.get_ylabel() for ax in fig.axes]
+    ['SNR of one averaged reading (dB)', 'voltage at the ADC (V)']
+    >>> plt.close(fig)
     """
     angle = np.asarray(angle_deg, dtype=float)
     currents = c1_physical_currents_A(angle) if currents is None else currents
@@ -726,11 +1245,27 @@ def angle_uncertainty(proposed, angle_deg=SWEEP_90_DEG, currents=None, thesis_el
     Returns
     -------
     matplotlib.figure.Figure
-        Three stacked axes sharing the angle axis.
+        Three stacked axes sharing the angle axis, sigma_theta in deg.
 
     See Also
     --------
     pilsencube.noise.photodiode_angle_uncertainty_deg, pilsencube.noise.tps_angle_uncertainty_deg
+
+    References
+    ----------
+    Karel 2013, sec. 4.2 (the noise in degrees; 5 deg chosen as the resolution) and Table C.1.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import pilsencube as pc
+    >>> from pilsencube import electronics, plotting
+    >>> readings = pc.simulate(pc.Scene(sun=[1.0, 0.0, 0.0], nadir=[-1.0, 0.0, 0.0]))
+    >>> fig = plotting.angle_uncertainty(electronics.electronics_for(readings), np.arange(0.0, 90.0, 15.0))
+    >>> [ax.get_title() for ax in fig.axes]
+    ['EPD sun', 'BPW albedo', 'TPS, Earth (thesis circuit: no reading at all)']
+    >>> plt.close(fig)
     """
     angle = np.asarray(angle_deg, dtype=float)
     currents = c1_physical_currents_A(angle) if currents is None else currents
@@ -772,10 +1307,25 @@ def body_frame_cube(direction=None, title="Body frame, faces 1–6; the arrow: a
     direction : array_like, shape (3,), optional
         Body-frame direction drawn as the arrow (default the thesis's example [az, el] = [225, 45] deg).
     title : str
+        The axes' title.
 
     Returns
     -------
     matplotlib.figure.Figure
+        One three-dimensional axes (:func:`draw_cube`).
+
+    References
+    ----------
+    Karel 2013, sec. 5.3.1 and fig. 5.3.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> fig = plotting.body_frame_cube(direction=[0.0, 0.0, 1.0], title="the zenith of face 5")
+    >>> fig.axes[0].name, fig.axes[0].get_title()
+    ('3d', 'the zenith of face 5')
+    >>> plt.close(fig)
     """
     direction = azel_to_vector(225, 45) if direction is None else direction
     fig = plt.figure(figsize=(5.5, 5.5))
@@ -801,6 +1351,19 @@ def sources_on_cube(altitude_km=600.0):
     -------
     matplotlib.figure.Figure
         2 x 2 three-dimensional axes.
+
+    References
+    ----------
+    Karel 2013, sec. 5.1 and fig. 5.1.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> fig = plotting.sources_on_cube()
+    >>> fig.axes[-1].get_title()
+    'the Earth: 6 faces lit'
+    >>> plt.close(fig)
     """
     cases = {"one face: Sun along +X": azel_to_vector(0, 0), "two faces: az 30°, el 0°": azel_to_vector(30, 0),
              "three faces: az 30°, el 35°": azel_to_vector(30, 35)}
@@ -815,8 +1378,8 @@ def sources_on_cube(altitude_km=600.0):
     r = simulate(Scene(sun=-nadir, nadir=nadir, altitude_km=altitude_km), model="physical")
     lit_by_earth = int(np.sum(r.bpw_A > 1e-3 * r.bpw_A.max()))
     draw_cube(ax, face_colors(0, r.bpw_A / r.bpw_A.max(), 0), nadir=nadir,
-              earth_radius_deg=float(earth.angular_radius_deg(altitude_km)), title=f"the Earth: {lit_by_earth} faces lit",
-              view=(20, -35))
+              earth_radius_deg=float(earth.angular_radius_deg(altitude_km)),
+              title=f"the Earth: {lit_by_earth} faces lit", view=(20, -35))
     fig.tight_layout()
     return fig
 
@@ -829,13 +1392,29 @@ def tps_earth_vs_sun(angle_deg=SWEEP_180_DEG, ax=None):
 
     Parameters
     ----------
-    angle_deg : array_like
+    angle_deg : array_like, shape (K,)
         Angles between the face normal and the source, deg.
     ax : matplotlib.axes.Axes, optional
+        Axes to draw on (the figure returned is its figure); default a new figure of the book's width.
 
     Returns
     -------
     matplotlib.figure.Figure
+        Angle (deg) against the TPS's apparent temperature (deg C): four curves and the threshold.
+
+    References
+    ----------
+    Karel 2013, fig. 5.2, sec. 5.3.3 and scripts D.2-D.4.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> fig = plotting.tps_earth_vs_sun(np.arange(0.0, 181.0, 30.0))
+    >>> len(fig.axes[0].get_lines()), fig.axes[0].get_ylabel()
+    (5, 'TPS apparent temperature (°C)')
+    >>> plt.close(fig)
     """
     angle = np.asarray(angle_deg, dtype=float)
     fig, ax = _figure(ax, (BOOK_WIDTH_IN, 4.2))
@@ -864,6 +1443,20 @@ def published_quantizers(curves_model="thesis"):
     -------
     matplotlib.figure.Figure
         Five stacked axes (and their code axes): EPD Sun, EPD albedo, BPW Sun, BPW albedo, TPS.
+
+    References
+    ----------
+    Karel 2013, appendix D.6 (``kvaepdsun``, ``kvaepdalb``, ``kvabpwsun``, ``kvabpwalb``, ``kvatps``) and
+    sec. 5.3.4.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> fig = plotting.published_quantizers()
+    >>> len(fig.axes), fig.axes[0].get_title()  # five readings' axes and their five code axes
+    (10, 'kvaepdsun')
+    >>> plt.close(fig)
     """
     curves = quantize.model_curves(curves_model)
     fig, axes = plt.subplots(5, 1, figsize=(BOOK_WIDTH_IN, 14))  # stacked: each panel the column's width
@@ -908,6 +1501,19 @@ def thesis_flowcharts(charts=None):
     -------
     matplotlib.figure.Figure
         One axes per chart, without coordinates (a diagram: no units).
+
+    References
+    ----------
+    Karel 2013, appendix E (flow charts E.1-E.3).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> fig = plotting.thesis_flowcharts(["E.1"])
+    >>> fig.axes[0].get_title()
+    'E.1: the Earth from the TPS'
+    >>> plt.close(fig)
     """
     wanted = list(THESIS_FLOWCHARTS) if charts is None else \
         [t for c in charts for t in THESIS_FLOWCHARTS if t == c or t.startswith(c + ":")]
@@ -933,7 +1539,20 @@ def lookup_tables(rule="thesis"):
     -------
     matplotlib.figure.Figure
         Two stacked axes: the 32 x 32 azimuth table as an image (white: undefined), the elevation
-        table as bars with Table C.3's values as dots.
+        table as bars with Table C.3's values as dots (and the image's colour bar).
+
+    References
+    ----------
+    Karel 2013, sec. 5.3.5 and Table C.3.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> fig = plotting.lookup_tables()
+    >>> fig.axes[0].get_images()[0].get_array().shape, fig.axes[1].get_title()
+    ((32, 32), 'elevation table (Table C.3)')
+    >>> plt.close(fig)
     """
     az_table = lut.azimuth_table_deg(rule)
     fig, axes = plt.subplots(2, 1, figsize=(BOOK_WIDTH_IN, 9.5), gridspec_kw={"height_ratios": [1.6, 1]})
@@ -961,14 +1580,29 @@ def rule_azimuth_error_map(step_deg=2.0, ax=None):
     step_deg : float
         Grid step, deg (azimuth 0...360, elevation -88...88).
     ax : matplotlib.axes.Axes, optional
+        Axes to draw on (the figure returned is its figure); default a new figure of the book's width.
 
     Returns
     -------
     matplotlib.figure.Figure
+        The map (deg) and its colour bar.
 
     See Also
     --------
     pilsencube.evaluate.exact_rule_azimuth_error_deg
+
+    References
+    ----------
+    Karel 2013, sec. 5.3.2 (the azimuth rules).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> fig = plotting.rule_azimuth_error_map(step_deg=10.0)
+    >>> len(fig.axes), fig.axes[1].get_ylabel()  # the map and its colour bar
+    (2, '|azimuth error| (°)')
+    >>> plt.close(fig)
     """
     grid_az, grid_el = np.meshgrid(np.arange(0.0, 360.0, step_deg), np.arange(-88.0, 89.0, step_deg))
     az_err = evaluate.exact_rule_azimuth_error_deg(grid_az, grid_el)
@@ -1000,6 +1634,18 @@ def error_maps(panels, vmax=45.0):
     -------
     matplotlib.figure.Figure
         One axes per panel (see :func:`error_map`), each with its colour bar.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> study = {"eclipsed": np.array([False, True]), "sun_true_az": np.array([0.0, 90.0]),
+    ...          "sun_true_el": np.array([0.0, 45.0]), "sun_error_deg": np.array([1.5, 3.0])}
+    >>> fig = plotting.error_maps([(study, "sun", "Sun, vector method")])
+    >>> len(fig.axes), fig.axes[0].get_title()  # the panel and its colour bar
+    (2, 'Sun, vector method')
+    >>> plt.close(fig)
     """
     fig, axes = plt.subplots(len(panels), 1, figsize=(BOOK_WIDTH_IN, 3.1 * len(panels)), squeeze=False)
     for ax, (study, body, title) in zip(axes[:, 0], panels):
@@ -1016,13 +1662,30 @@ def bound_maps(panels, vmin=1e-3, vmax=10.0):
     Parameters
     ----------
     panels : sequence of (az_deg, el_deg, bound_deg, title)
-        Directions (deg) and the bound there (deg; NaN: undetermined, drawn as grey crosses).
+        Directions (deg, arrays of shape (N,)) and the bound there (deg; NaN: undetermined, drawn as grey
+        crosses), and the panel's title.
     vmin, vmax : float
         Range of the colour scale, deg.
 
     Returns
     -------
     matplotlib.figure.Figure
+        One axes per panel, each with its colour bar.
+
+    References
+    ----------
+    S. M. Kay, *Fundamentals of Statistical Signal Processing: Estimation Theory*, 1993 (the bound).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> az, el = np.array([0.0, 90.0]), np.array([0.0, 45.0])
+    >>> fig = plotting.bound_maps([(az, el, np.array([0.02, np.nan]), "Sun")])
+    >>> len(fig.axes), fig.axes[1].get_ylabel()
+    (2, 'bound (°)')
+    >>> plt.close(fig)
     """
     fig, axes = plt.subplots(len(panels), 1, figsize=(6.9, 3.0 * len(panels)), squeeze=False)
     for ax, (az, el, bound, title) in zip(axes[:, 0], panels):
@@ -1051,18 +1714,33 @@ MOSTLY_UNDETERMINED = 0.99
 def estimator_medians(tables, body="sun"):
     """Median angular error of each estimator next to the bound, per circuit, on a logarithmic axis.
 
+    An estimator that leaves more than :data:`MOSTLY_UNDETERMINED` of the scenes undetermined gets no
+    bar: the median of the few it determines says nothing about it.
+
     Parameters
     ----------
     tables : mapping
-        Circuit name -> rows of :func:`pilsencube.evaluate.estimator_table`.
+        Circuit name -> rows of :func:`pilsencube.evaluate.estimator_table` (each with ``method`` and,
+        for ``body``, ``median`` in deg and ``undetermined``, a fraction); every table lists the same
+        methods in the same order.
     body : {"sun", "earth"}
-
-    An estimator that leaves more than :data:`MOSTLY_UNDETERMINED` of the scenes undetermined gets no
-    bar: the median of the few it determines says nothing about it.
+        Whose errors.
 
     Returns
     -------
     matplotlib.figure.Figure
+        One group of bars per method, one bar per circuit, median error in deg.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> rows = [{"method": "vector", "sun": {"median": 2.0, "undetermined": 0.0}},
+    ...         {"method": "least_squares", "sun": {"median": 0.5, "undetermined": 0.0}}]
+    >>> fig = plotting.estimator_medians({"thesis circuit": rows})
+    >>> [t.get_text() for t in fig.axes[0].get_xticklabels()], fig.axes[0].get_ylabel()
+    (['vector', 'least squares'], 'median Sun error (°)')
+    >>> plt.close(fig)
     """
     fig, ax = plt.subplots(figsize=(6.9, 3.4))
     names = [r["method"] for r in next(iter(tables.values()))]
@@ -1086,14 +1764,30 @@ def assumption_errors(values, errors, xlabel, ax=None, title=""):
 
     Parameters
     ----------
-    values : array_like
+    values : array_like, shape (K,)
         The assumed value on the x axis (its unit in ``xlabel``).
     errors : mapping
         Label -> median errors (deg), one per value (NaN: none determined, a gap in the line).
+    xlabel : str
+        The x axis's label, with the unit.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; default a new figure of the book's width (:data:`BOOK_WIDTH_IN`).
+    title : str, optional
+        The axes' title.
 
     Returns
     -------
     matplotlib.figure.Figure
+        The axes' figure; median error (deg) on a log scale.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube import plotting
+    >>> fig = plotting.assumption_errors([0.2, 0.3, 0.4], {"vector": [3.0, 1.0, 2.5]}, "assumed albedo (dimensionless)")
+    >>> fig.axes[0].get_xlabel(), fig.axes[0].get_yscale()
+    ('assumed albedo (dimensionless)', 'log')
+    >>> plt.close(fig)
     """
     ax = _axes(ax)
     for label, curve in errors.items():

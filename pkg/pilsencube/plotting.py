@@ -50,8 +50,10 @@ def book_style(svg=True):
     --------
     >>> import matplotlib.pyplot as plt
     >>> from pilsencube import plotting
-    >>> style = plotting.book_style(svg=False)
-    >>> style["figure.figsize"], plt.rcParams["xtick.labelsize"]  # in, pt
+    >>> with plt.rc_context():  # the style is undone on leaving the block
+    ...     style = plotting.book_style(svg=False)
+    ...     tick_pt = plt.rcParams["xtick.labelsize"]
+    >>> style["figure.figsize"], tick_pt  # in, pt
     ((6.9, 4.0), 9.0)
     """
     plt.rcParams.update(BOOK_RC)

@@ -77,7 +77,7 @@ class Quantizer:
         Parameters
         ----------
         reading : float or array_like
-            Readings in the quantiser's :attr:`unit` (A, or deg C for the TPS).
+            Readings in the quantiser's ``unit`` (A, or deg C for the TPS).
 
         Returns
         -------

@@ -1,0 +1,362 @@
+"""In-flight calibration: every channel's scale, offset and normal from a batch of readings at unknown attitudes.
+
+A cube tumbling through an orbit sees the Sun and the Earth from every side. Its readings depend on the
+scene (the Sun's and nadir's directions, the albedo and the Earth's temperature: six unknowns per
+sample) and on the hardware (per channel a scale factor, an offset and a normal: four unknowns, shared
+by every sample). With thousands of samples the shared unknowns are over-determined and can be
+estimated jointly with the scenes (Springmann & Cutler 2014 did this for RAX-2's photodiodes, with the
+attitude from its other sensors; here the attitude is unknown too).
+
+:func:`calibrate` runs a Gauss-Newton fit over both, the per-sample unknowns eliminated by the Schur
+complement (each sample's 6 x 6 block inverted on its own, batched), so that only the P x P system of the
+hardware parameters (P <= 4 x 18) is solved: a few seconds per iteration for an orbit's 5 800 samples.
+The tolerances (:class:`pilsencube.sensors.Tolerances`) are the hardware's Gaussian prior.
+
+What cannot be observed: a common rotation of every normal. Rotating every channel's normal and every
+sample's Sun and nadir by one rotation leaves every reading as it was: the readings define the body
+frame only up to the sensors' mean misalignment, which an attitude from these sensors inherits. The
+calibration pins it: the normals' mean rotation from the design (the least-squares rotation,
+:func:`common_rotation`) is held at zero by a constraint on the three directions of parameter space it
+spans (a stiff penalty in the normal equations). The calibrated frame is therefore the sensors' mean
+frame; to compare calibrated normals with true ones, take that rotation out of the truth first
+(:func:`common_rotation`). Other combinations are weakly seen (a thermopile's normal, from the broad
+Earth disk alone) and stay close to their prior; :attr:`Calibration.sigma` says how well each was found.
+
+References
+----------
+Springmann, J. C. and Cutler, J. W., "On-orbit calibration of photodiodes for attitude determination",
+Journal of Guidance, Control, and Dynamics 37 (6), 2014, doi:10.2514/1.G000116.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from . import likelihood
+from .attitude.ml import EDGE_MARGIN_RAD, _apart, _forward_jacobian, _sigma
+from .attitude.vector import vector_estimate
+from .constants import EARTH_ALBEDO, EARTH_TEMPERATURE_K
+from .earth import angular_radius_rad
+from .quantize import model_curves
+from .scene import READING_FIELDS, Readings, Scene
+from .sensors import NOMINAL, SensorSet, Tolerances, _tangent_basis, as_sensor_set
+
+#: Per-sample unknowns (as :data:`pilsencube.likelihood.PARAMETERS`) and the rms of their weak priors about
+#: the current value (directions 1 rad per step) or the nominal one (albedo 0.3, Earth temperature 50 K): they
+#: only steady what a sample does not see (the Sun in eclipse, the albedo over the night side).
+SCENE_PRIOR_SIGMA = np.array([1.0, 1.0, 1.0, 1.0, 0.3, 50.0])
+#: Steps of the hardware parameters' derivatives: relative scale, offset (A; a thermopile's in V is
+#: OFFSET_STEP_RATIO times it), normal tilt (rad: 1e-3 spans ~65 rows of the response table).
+HARDWARE_STEPS = {"scale": 1e-4, "offset": 1e-12, "tilt1": 1e-3, "tilt2": 1e-3}
+OFFSET_STEP_RATIO = 1e6
+#: An iteration that lowers the total cost by less than this fraction ends the fit (once no sample is left out).
+CONVERGED = 1e-3
+#: Weight of the constraint that holds the normals' mean rotation at zero, relative to the largest
+#: diagonal element of the hardware block.
+GAUGE_WEIGHT = 1e6
+#: Samples with a chi-square above this multiple of their channel count are left out of an iteration
+#: (a sample the start has badly wrong, or a fault).
+OUTLIER_CHI2_PER_CHANNEL = 50.0
+#: ... or above this multiple of the median sample's (early on, when the prior hardware explains nothing well).
+OUTLIER_MEDIANS = 20.0
+
+
+@dataclass(frozen=True, eq=False)
+class Calibration:
+    """The result of :func:`calibrate`.
+
+    Attributes
+    ----------
+    sensors : pilsencube.sensors.SensorSet
+        The calibrated hardware: give it to ``estimate(..., sensors=...)``.
+    parameters : tuple of str
+        The hardware unknowns, e.g. ``"scale:bpw3"`` (relative), ``"offset:tps1"`` (A or V),
+        ``"tilt1:epd2"``, ``"tilt2:epd2"`` (rad, in the tangent basis of the channel's prior normal).
+    estimate : ndarray, (P,)
+        Their values (changes from the prior ``sensors``).
+    covariance : ndarray, (P, P)
+        Their posterior covariance (the inverse of the Schur complement): the gauge direction has none.
+    sigma : dict
+        Per channel, (3F,) arrays: ``"scale"`` (relative), ``"offset"`` (A or V), ``"normal_deg"`` (the rms
+        angle of the normal's uncertainty, deg); NaN where the parameter was not estimated.
+    scenes : pilsencube.Scene
+        Each sample's fitted Sun, nadir, albedo and Earth temperature.
+    chi2 : ndarray
+        Each sample's chi-square at the end.
+    used : ndarray of bool
+        The samples the last iteration used (the others: chi-square per channel above
+        :data:`OUTLIER_CHI2_PER_CHANNEL`).
+    iterations : int
+    history : tuple of float
+        The total chi-square (plus prior) after each iteration.
+    """
+
+    sensors: SensorSet
+    parameters: tuple
+    estimate: np.ndarray
+    covariance: np.ndarray
+    sigma: dict
+    scenes: Scene
+    chi2: np.ndarray
+    used: np.ndarray
+    iterations: int
+    history: tuple
+
+
+def common_rotation(sensors, reference=NOMINAL, channels=None):
+    """The small rotation (rotation vector, rad, (3,)) that best turns ``reference``'s normals onto ``sensors``'.
+
+    Least squares over the ``channels`` (default all; e.g. ``range(12)`` for the photodiodes): the
+    normals' mean misalignment, which no calibration from these sensors alone can see.
+    """
+    channels = np.arange(sensors.n_channels) if channels is None else np.asarray(channels)
+    n0, n1 = reference.normals[channels], sensors.normals[channels]
+    # n1 - n0 = omega x n0 = -[n0]x omega
+    skew = np.zeros((len(channels), 3, 3))
+    skew[:, 0, 1], skew[:, 0, 2], skew[:, 1, 2] = -n0[:, 2], n0[:, 1], -n0[:, 0]
+    skew = skew - np.swapaxes(skew, -1, -2)
+    a = -skew.reshape(-1, 3)
+    return np.linalg.lstsq(a, (n1 - n0).reshape(-1), rcond=None)[0]
+
+
+def rotated(sensors, rotation_vector):
+    """``sensors`` with every normal turned by the small rotation ``rotation_vector`` (rad)."""
+    return sensors.replace(normals=Rotation.from_rotvec(rotation_vector).apply(np.array(sensors.normals)))
+
+
+def _hardware_columns(sensors, tolerances):
+    """Which hardware parameters are estimated: a list of (kind, channel), kind in scale/offset/tilt1/tilt2."""
+    f = sensors.n_faces
+    columns = []
+    for c in range(sensors.n_channels):
+        photo = c < 2 * f
+        if (tolerances.gain if photo else tolerances.tps_gain) > 0:
+            columns.append(("scale", c))
+        if (tolerances.dark_A if photo else tolerances.tps_offset_V) > 0:
+            columns.append(("offset", c))
+        if tolerances.alignment_deg > 0:
+            columns += [("tilt1", c), ("tilt2", c)]
+    return columns
+
+
+def _prior_sigma(columns, tolerances, sensors):
+    f = sensors.n_faces
+    out = []
+    for kind, c in columns:
+        photo = c < 2 * f
+        if kind == "scale":
+            out.append(tolerances.gain if photo else tolerances.tps_gain)
+        elif kind == "offset":
+            out.append(tolerances.dark_A if photo else tolerances.tps_offset_V)
+        else:
+            out.append(np.radians(tolerances.alignment_deg))
+    return np.array(out)
+
+
+def _gauge(columns, sensors):
+    """The parameter-space directions of a common rotation of all normals, (P, 3)."""
+    basis = _tangent_basis(sensors.normals)  # (C, 2, 3)
+    g = np.zeros((len(columns), 3))
+    for row, (kind, c) in enumerate(columns):
+        if kind in ("tilt1", "tilt2"):
+            axis = basis[c, 0 if kind == "tilt1" else 1]
+            # d n_c = omega x n_c; its tilt component along `axis` is axis . (omega x n_c) = omega . (n_c x axis)
+            g[row] = np.cross(sensors.normals[c], axis)
+    return g
+
+
+def _apply(sensors, columns, values):
+    """The sensor set moved by the parameter ``values`` (one per column)."""
+    n = sensors.n_channels
+    scale, offset, tilt = np.zeros(n), np.zeros(n), np.zeros((n, 2))
+    for (kind, c), v in zip(columns, values):
+        if kind == "scale":
+            scale[c] = v
+        elif kind == "offset":
+            offset[c] = v
+        else:
+            tilt[c, 0 if kind == "tilt1" else 1] = v
+    return sensors.moved(normal_tilt_rad=tilt, scale=scale, offset=offset)
+
+
+def calibrate(readings, electronics=None, tolerances=None, altitude_km=600.0, sensors=None, iterations=15,
+              start=None, model="physical"):
+    """Every channel's scale, offset and normal, jointly with each sample's scene, from a batch of readings.
+
+    Parameters
+    ----------
+    readings : pilsencube.Readings
+        Many samples at unknown, varied attitudes (e.g. an orbit of a tumbling cube), shape (N, 6)
+        or any batch shape.
+    electronics : pilsencube.electronics.Electronics, optional
+        The circuit that read them (its noise weights each reading, its readback is predicted).
+    tolerances : pilsencube.sensors.Tolerances, optional
+        The prior: how far each parameter may be from ``sensors``; only the kinds with a non-zero rms
+        are estimated. Default :class:`~pilsencube.sensors.Tolerances()`.
+    altitude_km : float or array_like
+        The cube's altitude at each sample (known from the orbit), km.
+    sensors : pilsencube.sensors.SensorSet, optional
+        The prior hardware (default PilsenCUBE as designed); its faults are ignored.
+    iterations : int
+        Gauss-Newton iterations (each: one forward-model call for the readings, one batched call for
+        the scenes' Jacobian and one per kind of hardware parameter).
+    start : pilsencube.Scene, optional
+        Each sample's first guess; default the vector estimate (the Sun behind the Earth where the
+        photodiodes see none), albedo 0.30 and 288 K.
+    model : {"physical"}
+
+    Returns
+    -------
+    Calibration
+
+    Notes
+    -----
+    Each iteration linearises the readings about the current scenes and hardware, whitened by the
+    readings' noise (``electronics``; without one, 0.1 % of each reading as ``estimate`` does), and solves
+
+        [A  B] [ds]   [g_s]
+        [B' D] [dh] = [g_h]
+
+    with A block-diagonal (6 x 6 per sample, plus the weak priors :data:`SCENE_PRIOR_SIGMA` and a
+    Levenberg damping), D the hardware block plus the inverse prior covariance, for dh from the Schur
+    complement S = D - sum_n B_n' A_n^-1 B_n (plus the gauge constraint, see the module's docstring)
+    and then ds per sample. A step that does not lower the total cost is halved (up to three times).
+    The covariance of the hardware parameters is S^-1 at the end.
+    """
+    if not isinstance(readings, Readings):
+        raise ValueError(f"readings must be a pilsencube.Readings, got {type(readings).__name__}")
+    tolerances = Tolerances() if tolerances is None else tolerances
+    if not isinstance(tolerances, Tolerances):
+        raise ValueError(f"tolerances must be a pilsencube.sensors.Tolerances, got {type(tolerances).__name__}")
+    prior = as_sensor_set(sensors).healthy()
+    prior.require_pilsencube("calibrate (its start is the vector estimate)")
+    faces = readings.epd_A.shape[-1]
+    flat = Readings(**{f: getattr(readings, f).reshape(-1, faces) for f in READING_FIELDS}, model=readings.model)
+    n = flat.epd_A.shape[0]
+    if n < 10:
+        raise ValueError(f"calibrate needs many samples at varied attitudes, got {n}")
+    altitude = np.broadcast_to(np.asarray(altitude_km, dtype=float), (n,))
+    observed = likelihood.measured(likelihood.stacked(flat), electronics)
+    if electronics is not None:
+        sigma = likelihood.measured_sigma(flat, electronics)
+    else:
+        sigma = _sigma(flat, None, model_curves(model, altitude_km=float(altitude[0]), albedo=EARTH_ALBEDO,
+                                                earth_temperature_K=EARTH_TEMPERATURE_K))
+    scenes = _start(flat, model, altitude) if start is None else Scene(
+        sun=np.reshape(start.sun, (n, 3)), nadir=np.reshape(start.nadir, (n, 3)), altitude_km=altitude,
+        albedo=np.reshape(np.broadcast_to(start.albedo, start.shape), n),
+        earth_temperature_K=np.reshape(np.broadcast_to(start.earth_temperature_K, start.shape), n))
+    columns = _hardware_columns(prior, tolerances)
+    p = len(columns)
+    prior_sigma = _prior_sigma(columns, tolerances, prior)
+    gauge = _gauge(columns, prior)
+    gauge_projector = gauge @ np.linalg.pinv(gauge) if np.any(gauge) else np.zeros((p, p))
+    free = list(range(6))
+    scene_prior = np.where(np.isfinite(SCENE_PRIOR_SIGMA), 1.0 / SCENE_PRIOR_SIGMA**2, 0.0)
+    theta = np.zeros(p)
+    history = []
+    damping = 1e-3
+
+    def cost_of(scenes_now, theta_now):
+        current = _apply(prior, columns, theta_now)
+        r = (observed - likelihood.predicted_measured(scenes_now, model, electronics, sensors=current)) / sigma
+        per = np.sum(r**2, axis=-1)
+        return per, current
+
+    per_sample, current = cost_of(scenes, theta)
+    schur = np.eye(p)
+    used = np.ones(n, dtype=bool)
+    done = 0
+    for done in range(1, int(iterations) + 1):
+        base = likelihood.predicted_measured(scenes, model, electronics, sensors=current)
+        residual = (observed - base) / sigma
+        used = per_sample < max(OUTLIER_CHI2_PER_CHANNEL * observed.shape[-1], OUTLIER_MEDIANS * np.median(per_sample))
+        weight = 1.0 / sigma
+        j_scene = _forward_jacobian(scenes, base, model, electronics, free, current) * weight[..., None]
+        # d readings / d parameters, every channel's parameter of one kind stepped at once (a channel's
+        # readings depend on its own parameters only), from the prior as the parameters are defined.
+        j_hw = np.zeros((n, observed.shape[-1], p))
+        for kind in sorted({kind for kind, _ in columns}):
+            cols = np.array([col for col, (k, _) in enumerate(columns) if k == kind])
+            chans = np.array([columns[col][1] for col in cols])
+            step = np.zeros(p)
+            step[cols] = HARDWARE_STEPS[kind] * np.where(chans < 2 * faces, 1.0, OFFSET_STEP_RATIO if
+                                                        kind == "offset" else 1.0)
+            moved = likelihood.predicted_measured(scenes, model, electronics, sensors=_apply(prior, columns,
+                                                                                             theta + step))
+            j_hw[:, chans, cols] = (moved[:, chans] - base[:, chans]) / step[cols]
+        j_hw *= weight[..., None]
+        r = residual
+        a = np.swapaxes(j_scene, -1, -2) @ j_scene
+        diagonal = np.diagonal(a, axis1=-2, axis2=-1)
+        floor = 1e-9 * np.max(diagonal, axis=-1, keepdims=True) + 1e-300
+        a = a + (scene_prior + damping * diagonal + floor)[:, :, None] * np.eye(6)
+        g_s = np.einsum("nck,nc->nk", j_scene, r)
+        g_s[:, 4] -= scene_prior[4] * (scenes.albedo - EARTH_ALBEDO)
+        g_s[:, 5] -= scene_prior[5] * (scenes.earth_temperature_K - EARTH_TEMPERATURE_K)
+        b = np.swapaxes(j_scene, -1, -2) @ j_hw  # (n, 6, p)
+        # The hardware's normal equations from the samples used; every sample's scene moves.
+        d = np.einsum("ncp,ncq->pq", j_hw[used], j_hw[used]) + np.diag(1.0 / prior_sigma**2)
+        g_h = np.einsum("ncp,nc->p", j_hw[used], r[used]) - theta / prior_sigma**2
+        a_inv = np.linalg.inv(a)
+        a_inv_b = a_inv @ b
+        schur = d - np.einsum("nkp,nkq->pq", b[used], a_inv_b[used])
+        penalty = GAUGE_WEIGHT * np.max(np.abs(np.diagonal(schur))) * gauge_projector
+        rhs = g_h - np.einsum("nkp,nk->p", a_inv_b[used], g_s[used]) - penalty @ theta
+        step_h = np.linalg.solve(schur + penalty, rhs)
+        step_s = np.einsum("nij,nj->ni", a_inv, g_s - np.einsum("nkp,p->nk", b, step_h))
+        total = np.sum(per_sample[used]) + np.sum((theta / prior_sigma) ** 2)
+        for _ in range(4):
+            # The hardware step with each sample's own step, or without it where that sample does better so
+            # (a sample whose start was far off must not undo the step of all the others).
+            moved_scenes = likelihood.moved(scenes, step_s, free)
+            trial_theta = theta + step_h
+            trial_per, trial_current = cost_of(moved_scenes, trial_theta)
+            kept_per, _ = cost_of(scenes, trial_theta)
+            stay = kept_per < trial_per
+            trial_scenes = Scene._trusted(**{
+                name: np.where(stay.reshape((n,) + (1,) * (getattr(scenes, name).ndim - 1)), getattr(scenes, name),
+                               getattr(moved_scenes, name))
+                for name in ("sun", "nadir", "altitude_km", "albedo", "earth_temperature_K")})
+            trial_per = np.where(stay, kept_per, trial_per)
+            trial_total = np.sum(trial_per[used]) + np.sum((trial_theta / prior_sigma) ** 2)
+            if trial_total <= total:
+                scenes, theta, per_sample, current = trial_scenes, trial_theta, trial_per, trial_current
+                damping = max(damping / 3, 1e-6)
+                break
+            step_s, step_h = step_s / 2, step_h / 2
+            damping *= 3
+        else:
+            trial_total = total
+        history.append(float(trial_total))
+        if total - trial_total < CONVERGED * total and np.all(used):
+            break
+    covariance = np.linalg.pinv(schur + GAUGE_WEIGHT * np.max(np.abs(np.diagonal(schur))) * gauge_projector)
+    covariance = (np.eye(p) - gauge_projector) @ covariance @ (np.eye(p) - gauge_projector)
+    sigma_out = {"scale": np.full(prior.n_channels, np.nan), "offset": np.full(prior.n_channels, np.nan),
+                 "normal_deg": np.full(prior.n_channels, np.nan)}
+    variance = np.diagonal(covariance)
+    tilt_var = np.zeros(prior.n_channels)
+    has_tilt = np.zeros(prior.n_channels, dtype=bool)
+    for col, (kind, c) in enumerate(columns):
+        if kind in ("scale", "offset"):
+            sigma_out[kind][c] = np.sqrt(max(variance[col], 0.0))
+        else:
+            tilt_var[c] += max(variance[col], 0.0)
+            has_tilt[c] = True
+    sigma_out["normal_deg"] = np.where(has_tilt, np.degrees(np.sqrt(tilt_var)), np.nan)
+    names = tuple(f"{kind}:{prior.channel_names[c]}" for kind, c in columns)
+    return Calibration(sensors=current, parameters=names, estimate=theta, covariance=covariance, sigma=sigma_out,
+                       scenes=scenes, chi2=per_sample, used=used, iterations=done, history=tuple(history))
+
+
+def _start(readings, model, altitude):
+    """The vector estimate as each sample's first scene; the Sun behind the Earth where none is seen."""
+    vector = vector_estimate(readings, model, altitude_km=float(np.median(altitude)))
+    nadir = np.nan_to_num(vector.earth_vector, nan=-1.0)
+    nadir = nadir / np.linalg.norm(nadir, axis=-1, keepdims=True)
+    sun = np.where(np.isfinite(vector.sun_vector), vector.sun_vector, nadir)
+    nadir = np.where(np.isfinite(vector.sun_vector[:, :1]),
+                     _apart(nadir, sun, angular_radius_rad(altitude)[:, None] + EDGE_MARGIN_RAD), nadir)
+    return Scene(sun=sun, nadir=nadir, altitude_km=altitude, albedo=EARTH_ALBEDO,
+                 earth_temperature_K=EARTH_TEMPERATURE_K)

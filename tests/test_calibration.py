@@ -1,0 +1,91 @@
+"""In-flight calibration (pilsencube.calibration): a tumbling cube's orbit calibrates its own sensors."""
+import numpy as np
+import pytest
+
+import pilsencube as pc
+from pilsencube import calibration, evaluate, orbit
+from pilsencube.electronics import electronics_for
+from pilsencube.sensors import NOMINAL, Tolerances
+
+TOLERANCES = Tolerances.only(gain=0.02, alignment_deg=1.0, tps_offset_V=12.6e-6)
+
+
+def tumbling_orbit(step_s):
+    epoch = np.datetime64("2026-03-01T00:00:00")
+    path = orbit.CircularOrbit(altitude_km=600.0, inclination_deg=97.8, raan_deg=30.0, epoch=epoch)
+    t = orbit.time_range(epoch, path.period_s, step_s)
+    motion = orbit.rigid_body_motion(t, [0.05, 0.08, 0.11], inertia_kg_m2=[0.0017, 0.0020, 0.0023])
+    return orbit.body_scenes(path, motion, t)
+
+
+@pytest.fixture(scope="module")
+def calibrated():
+    scenes = tumbling_orbit(6.0)  # ~970 samples: a coarse orbit keeps the test short
+    rng = np.random.default_rng(5)
+    cube = NOMINAL.perturbed(TOLERANCES, rng)
+    electronics = electronics_for(pc.simulate(evaluate.uniform_scenes(2000, np.random.default_rng(1))))
+    readings = pc.simulate(scenes, noise=electronics, rng=rng, sensors=cube)
+    cal = calibration.calibrate(readings, electronics=electronics, tolerances=TOLERANCES,
+                                altitude_km=scenes.altitude_km, iterations=6)
+    return scenes, cube, electronics, readings, cal
+
+
+def test_calibration_recovers_gains_offsets_and_normals(calibrated):
+    scenes, cube, electronics, readings, cal = calibrated
+    # The gains: 2 % errors found to better than 0.05 %.
+    assert np.max(np.abs(cal.sensors.scale[:12] - cube.scale[:12])) < 5e-4
+    assert np.max(np.abs(cal.sensors.offset[12:] - cube.offset[12:])) < 0.5e-6  # of 12.6 uV
+    # The normals, in the frame the calibration defines (the true normals' mean rotation taken out).
+    truth = calibration.rotated(cube, -calibration.common_rotation(cube))
+    error = np.degrees(np.arccos(np.clip(np.sum(cal.sensors.normals * truth.normals, axis=-1), -1, 1)))
+    assert np.max(error[:12]) < 0.05
+    # The raw normals are off by the common rotation, which is what no calibration can see.
+    raw = np.degrees(np.arccos(np.clip(np.sum(cal.sensors.normals * cube.normals, axis=-1), -1, 1)))
+    assert np.median(raw) > 5 * np.median(error)
+    assert np.all(np.isfinite(cal.sigma["scale"][:12])) and np.all(np.isnan(cal.sigma["scale"][12:]))
+    assert cal.history[-1] < 0.01 * cal.history[0] and np.mean(cal.used) > 0.95
+    assert len(cal.parameters) == len(cal.estimate) == cal.covariance.shape[0] == 12 + 6 + 36
+
+
+def test_the_common_rotation_is_pinned_at_zero(calibrated):
+    _, cube, _, _, cal = calibrated
+    assert np.degrees(np.linalg.norm(calibration.common_rotation(cal.sensors))) < 1e-3
+    assert np.degrees(np.linalg.norm(calibration.common_rotation(cube))) > 0.1
+    # Turning every normal and every scene by one rotation leaves the readings as they were: unobservable.
+    from scipy.spatial.transform import Rotation
+    turn = Rotation.from_rotvec(np.radians([0.5, -0.3, 0.2]))
+    scene = pc.Scene(sun=[0.3, 0.5, 0.81], nadir=[-0.6, 0.2, -0.77])
+    moved = pc.Scene(sun=turn.apply(scene.sun), nadir=turn.apply(scene.nadir))
+    a = pc.simulate(scene, sensors=cube)
+    b = pc.simulate(moved, sensors=calibration.rotated(cube, turn.as_rotvec()))
+    assert np.allclose(a.bpw_A, b.bpw_A, rtol=1e-3, atol=1e-9) and np.allclose(a.tps_C, b.tps_C, atol=0.05)
+
+
+def test_after_calibration_the_estimate_reaches_the_true_hardwares_bound(calibrated):
+    scenes, cube, electronics, _, cal = calibrated
+    rng = np.random.default_rng(9)
+    test = evaluate.uniform_scenes(200, rng)
+    readings = pc.simulate(test, noise=electronics, rng=rng, sensors=cube)
+    before = pc.estimate(readings, method="ml", electronics=electronics, albedo=None, earth_temperature_K=None,
+                         tolerances=TOLERANCES)
+    after = pc.estimate(readings, method="ml", electronics=electronics, albedo=None, earth_temperature_K=None,
+                        sensors=cal.sensors)
+    # Compared in the calibrated frame: the truth turned by the sensors' common rotation.
+    from scipy.spatial.transform import Rotation
+    frame = Rotation.from_rotvec(-calibration.common_rotation(cube))
+    lit = ~test.eclipsed
+    err_before = evaluate.angular_error_deg(before.sun_vector, frame.apply(test.sun))[lit]
+    err_after = evaluate.angular_error_deg(after.sun_vector, frame.apply(test.sun))[lit]
+    assert np.nanmedian(err_after) < 0.1 * np.nanmedian(err_before)
+    assert np.nanpercentile(err_after, 95) < 0.05
+    assert np.mean(np.isfinite(err_after)) > 0.95
+
+
+def test_calibrate_refuses_bad_input():
+    with pytest.raises(ValueError, match="Readings"):
+        calibration.calibrate(np.zeros((100, 18)))
+    few = pc.simulate(pc.Scene(sun=[1, 0, 0], nadir=[0, 0, -1]).reshape(1))
+    with pytest.raises(ValueError, match="many samples"):
+        calibration.calibrate(few)
+    with pytest.raises(ValueError, match="Tolerances"):
+        calibration.calibrate(pc.simulate(evaluate.uniform_scenes(20, np.random.default_rng(0))), tolerances=0.02)

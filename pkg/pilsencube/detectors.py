@@ -24,7 +24,9 @@ class Detector:
     Attributes
     ----------
     name : str
+        The part's name as its datasheet gives it.
     kind : {"photodiode", "thermopile"}
+        A photodiode gives a current, a thermopile a voltage.
     area_m2 : float
         Active (photodiode) or sensitive (thermopile) area, m^2.
     spectral_response : callable
@@ -347,7 +349,9 @@ def thesis_current_A(detector, source, incidence_deg):
     Parameters
     ----------
     detector : {"EPD", "BPW"}
+        The photodiode (any case).
     source : {"sun", "albedo"}
+        The Table C.1 column: the Sun, or the sunlit Earth (albedo).
     incidence_deg : array_like
         For "sun", the Sun's angle from the face normal; for "albedo", the face's angle from nadir.
         Values past 90 deg return 0 for the Sun (the table ends at 0 A) and NaN for albedo, which

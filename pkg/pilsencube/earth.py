@@ -476,6 +476,7 @@ class CapIntegralTable:
     Attributes
     ----------
     altitude_km : float
+        The altitude the table holds, km.
     sun_deg, face_deg, azimuth_deg, view_azimuth_deg : ndarray
         The grid: the Sun's angle from nadir (from just below the Earth's angular radius, where the
         visible ground starts to be lit, to 180), the face normal's angle from nadir (0 to 90 deg + rho,

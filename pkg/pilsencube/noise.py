@@ -99,6 +99,7 @@ def noise_budget(detector, current_A=0.0, convention="corrected", *, electronics
     Parameters
     ----------
     detector : {"EPD", "BPW", "TPS"} or Detector
+        The channel's detector (any case), or one of :data:`pilsencube.detectors.DETECTORS`' detectors.
     current_A : array_like
         Photocurrent (shot noise); ignored for the TPS.
     convention : {"thesis", "corrected"}
@@ -306,6 +307,7 @@ def photodiode_angle_uncertainty_deg(angle_deg, current_A, detector, convention=
     angle_deg, current_A : ndarray, shape (K,)
         The current against angle (a Table C.1 column or the physical model's).
     detector : {"EPD", "BPW"}
+        The photodiode (any case).
     convention : {"thesis", "corrected"}
         ``"thesis"``: reading I * R_in (linear), noise U_n / 2 of eq. (4.10). ``"corrected"``: the
         reading the ``electronics`` deliver (diode clamp, ADC range) and the corrected budget's total.

@@ -33,9 +33,11 @@ class Quantizer:
     Attributes
     ----------
     name : str
+        The MATLAB function's name (``kvaepdsun``, ...) or the model it was generated from.
     thresholds : ndarray, shape (19,)
         In the reading's unit (A, or deg C for the TPS).
     unit : str
+        The readings' unit: ``"A"`` or ``"degC"``.
     note : str
         Where the thresholds come from and any quirk they carry.
 
@@ -350,6 +352,7 @@ def model_curves(model, altitude_km=DEFAULT_ALTITUDE_KM, albedo=EARTH_ALBEDO, ea
     Parameters
     ----------
     model : {"thesis", "physical"}
+        The forward model (see ``pilsencube.scene.MODELS``).
     altitude_km, albedo, earth_temperature_K : float
         The scene the curves are drawn for (see :class:`pilsencube.Scene`).
 

@@ -21,6 +21,7 @@ COMPLETE: set[str] = {
     "pilsencube.geometry",
     "pilsencube.lut",
     "pilsencube.noise",
+    "pilsencube.orbit",
     "pilsencube.orbit_plots",
     "pilsencube.plotting",
     "pilsencube.quantize",

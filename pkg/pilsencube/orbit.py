@@ -69,12 +69,24 @@ def as_times(t):
     Returns
     -------
     ndarray of datetime64[ns]
+        The times, UTC, the shape of ``t`` (0-d for one time).
 
     Raises
     ------
     ValueError
         For numbers (``as_times(0)`` is not read as nanoseconds since 1970), text that is not a date, NaT,
         and times outside :data:`FIRST_TIME` ... :data:`LAST_TIME` (1678-2262, ``datetime64[ns]``'s range).
+
+    Examples
+    --------
+    >>> from pilsencube.orbit import as_times
+    >>> times = as_times(["2026-06-21T12:00", "2026-06-22"])
+    >>> times.dtype.name, times.shape
+    ('datetime64[ns]', (2,))
+    >>> as_times(0)
+    Traceback (most recent call last):
+    ...
+    ValueError: t must be numpy.datetime64 (UTC) or an array of them, got int '0'
     """
     try:
         raw = np.asarray(t)
@@ -118,12 +130,21 @@ def time_range(start, duration_s, step_s):
     Returns
     -------
     ndarray of datetime64[ns], shape (ceil(duration_s / step_s),)
+        UTC times ``start + k step_s``, k = 0, 1, ...
 
     Raises
     ------
     ValueError
         For a step that is not > 0, a duration that is not finite and >= 0, more than :data:`MAX_TIMES`
         times, or an end past :data:`LAST_TIME`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.orbit import time_range
+    >>> times = time_range(np.datetime64("2026-06-21T12:00"), 60.0, 20.0)  # a minute, every 20 s
+    >>> [str(t)[11:19] for t in times]
+    ['12:00:00', '12:00:20', '12:00:40']
     """
     begin = as_times(start)
     if begin.ndim:
@@ -145,6 +166,30 @@ def seconds_since(t, epoch):
 
     Spans beyond 292 years (which ``timedelta64[ns]`` cannot hold) are taken as whole seconds plus the
     nanoseconds left over, without wrapping.
+
+    Parameters
+    ----------
+    t : numpy.datetime64, str or array_like of them
+        UTC times, any shape (as :func:`as_times` reads them).
+    epoch : numpy.datetime64, str or array_like of them
+        UTC; broadcast against ``t`` (usually one time).
+
+    Returns
+    -------
+    ndarray of float
+        ``t - epoch``, s (negative before ``epoch``; leap seconds not counted), the broadcast shape.
+
+    Raises
+    ------
+    ValueError
+        From :func:`as_times`: numbers, NaT, text that is not a date, times outside 1678-2262.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.orbit import seconds_since
+    >>> float(seconds_since(np.datetime64("2026-06-21T12:01:30"), np.datetime64("2026-06-21T12:00")))
+    90.0
     """
     times, start = as_times(t), as_times(epoch)
     rough = (times.view(np.int64).astype(float) - start.view(np.int64).astype(float)) / 1e9
@@ -157,7 +202,30 @@ def seconds_since(t, epoch):
 
 
 def julian_date_utc(t):
-    """Julian date of UTC times (days; leap seconds ignored: < 1e-3 deg of the Sun's motion)."""
+    """Julian date of UTC times (days; leap seconds ignored: < 1e-3 deg of the Sun's motion).
+
+    Parameters
+    ----------
+    t : numpy.datetime64, str or array_like of them
+        UTC times, any shape.
+
+    Returns
+    -------
+    ndarray of float
+        Julian date, days, the shape of ``t`` (J2000.0, 2000-01-01 12:00, is 2451545.0).
+
+    Raises
+    ------
+    ValueError
+        From :func:`as_times`: ``t`` is not times within 1678-2262.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.orbit import julian_date_utc
+    >>> julian_date_utc(np.array(["2000-01-01T12:00", "2026-06-21T00:00"], "datetime64[s]")).tolist()
+    [2451545.0, 2461212.5]
+    """
     return 2451545.0 + seconds_since(t, _J2000_UTC) / 86400.0
 
 
@@ -170,7 +238,30 @@ def _timescale():
 
 
 def skyfield_time(t):
-    """A :class:`skyfield.timelib.Time` for datetime64 UTC times (leap seconds handled by skyfield)."""
+    """A ``skyfield.timelib.Time`` for datetime64 UTC times (leap seconds handled by skyfield).
+
+    Parameters
+    ----------
+    t : numpy.datetime64, str or array_like of them
+        UTC times, any shape.
+
+    Returns
+    -------
+    skyfield.timelib.Time
+        The same instants on skyfield's bundled timescale (no download), the shape of ``t``.
+
+    Raises
+    ------
+    ValueError
+        From :func:`as_times`: ``t`` is not times within 1678-2262.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.orbit import skyfield_time
+    >>> skyfield_time(np.datetime64("2026-06-21T12:00")).utc_iso()
+    '2026-06-21T12:00:00Z'
+    """
     # Whole days plus seconds of the day: skyfield counts seconds past a date as elapsed SI seconds (leap
     # seconds included), numpy's datetime64 counts calendar days of 86400 s.
     times = as_times(t)
@@ -218,11 +309,30 @@ class CircularOrbit:
     latitude_argument_deg : float
         Angle from the ascending node along the orbit at ``epoch``, deg.
 
+    Attributes
+    ----------
+    radius_m : float
+        Orbit radius from the Earth's centre, m.
+    mean_motion_rad_s : float
+        ``sqrt(GM / r^3)``, rad/s.
+    period_s : float
+        ``2 pi / n``, s.
+    normal : ndarray, shape (3,)
+        Unit orbit normal (the angular momentum's direction), GCRS.
+
     Raises
     ------
     ValueError
         Naming the field: an altitude outside (0, 1e6] km, an inclination outside [0, 180] deg, a
         value that is not one finite number, an epoch that is not a time.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.orbit import CircularOrbit
+    >>> orbit = CircularOrbit(600.0, 97.8, 67.5, np.datetime64("2026-06-21T12:00"))
+    >>> f"{orbit.period_s / 60:.2f} min, {orbit.radius_m / 1e3:.0f} km from the Earth's centre"
+    "96.54 min, 6971 km from the Earth's centre"
     """
 
     altitude_km: float
@@ -262,7 +372,34 @@ class CircularOrbit:
         return np.array([np.sin(raan) * np.sin(i), -np.cos(raan) * np.sin(i), np.cos(i)])
 
     def state(self, t):
-        """Position (m) and velocity (m/s) in the GCRS, each shape ``t.shape + (3,)``."""
+        """Position (m) and velocity (m/s) in the GCRS, each shape ``t.shape + (3,)``.
+
+        Parameters
+        ----------
+        t : numpy.datetime64 or array_like of them
+            UTC times, any shape.
+
+        Returns
+        -------
+        r_m : ndarray, shape t.shape + (3,)
+            Position from the Earth's centre, m, GCRS.
+        v_m_s : ndarray, shape t.shape + (3,)
+            Velocity, m/s, GCRS.
+
+        Raises
+        ------
+        ValueError
+            From :func:`as_times`: ``t`` is not times within 1678-2262.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from pilsencube.orbit import CircularOrbit, time_range
+        >>> start = np.datetime64("2026-06-21T12:00")
+        >>> r, v = CircularOrbit(600.0, 97.8, 67.5, start).state(time_range(start, 60.0, 20.0))
+        >>> r.shape, np.round(np.linalg.norm(r, axis=-1) / 1e3).tolist(), f"{np.linalg.norm(v[0]):.1f} m/s"
+        ((3, 3), [6971.0, 6971.0, 6971.0], '7561.7 m/s')
+        """
         u = np.radians(self.latitude_argument_deg) + self.mean_motion_rad_s * seconds_since(t, self.epoch)
         i, raan = np.radians(self.inclination_deg), np.radians(self.raan_deg)
         node = np.array([np.cos(raan), np.sin(raan), 0.0])
@@ -280,6 +417,43 @@ class TLEOrbit:
     SGP4 (the ``sgp4`` package, Vallado's 2020 code) gives TEME positions; skyfield rotates them into
     the GCRS (TEME -> true equator and equinox of date by the equation of the equinoxes, then the IAU
     2000A nutation and IAU 2006 precession with the frame bias). Times UTC.
+
+    Parameters
+    ----------
+    line1, line2 : str
+        The element set's two lines, 69 characters each, with valid checksums (:func:`check_tle`).
+    name : str, optional
+        The object's name (skyfield's ``EarthSatellite.name``).
+
+    Attributes
+    ----------
+    satellite : skyfield.api.EarthSatellite
+        skyfield's satellite, built on first use.
+    satrec : sgp4.api.Satrec
+        The C++ SGP4 propagator, vectorised over times.
+    epoch : numpy.datetime64
+        The element set's epoch, UTC, ns.
+
+    Raises
+    ------
+    ValueError
+        From :func:`check_tle`: the lines are not a well-formed element set.
+
+    See Also
+    --------
+    from_tle : the same, also refusing an element set SGP4 rejects.
+
+    References
+    ----------
+    F. R. Hoots, R. L. Roehrich, *Spacetrack Report No. 3* (1980); D. A. Vallado, P. Crawford, R. Hujsak,
+    T. S. Kelso, "Revisiting Spacetrack Report #3", AIAA 2006-6753 (the SGP4 code used).
+
+    Examples
+    --------
+    >>> from pilsencube.orbit import EXAMPLE_TLE, TLEOrbit
+    >>> orbit = TLEOrbit(*EXAMPLE_TLE)
+    >>> str(orbit.epoch)[:19], f"{orbit.satrec.no_kozai * 1440 / (2 * 3.14159265):.3f} rev/day"
+    ('2026-06-21T12:00:00', '14.893 rev/day')
     """
 
     line1: str
@@ -314,6 +488,30 @@ class TLEOrbit:
         interpolation is good to 1e-12 and costs nothing per sample. Where the nodes would outnumber the
         times ten to one (a few times years apart), skyfield's matrix at each time instead: the cost
         follows the samples, not the span.
+
+        Parameters
+        ----------
+        t : numpy.datetime64 or array_like of them
+            UTC times, any shape.
+
+        Returns
+        -------
+        ndarray, shape t.shape + (3, 3)
+            ``M`` with ``r_GCRS = M @ r_TEME`` (orthonormal to 1e-12); empty for an empty ``t``.
+
+        Raises
+        ------
+        ValueError
+            From :func:`as_times`: ``t`` is not times within 1678-2262.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from pilsencube.orbit import example_orbit, time_range
+        >>> orbit = example_orbit()
+        >>> m = orbit.teme_to_gcrs(time_range(orbit.epoch, 7200.0, 600.0))
+        >>> m.shape, bool(np.allclose(m[0] @ m[0].T, np.eye(3), atol=1e-12))
+        ((12, 3, 3), True)
         """
         from skyfield.sgp4lib import TEME  # noqa: PLC0415 (third-party, see _timescale)
 
@@ -341,6 +539,18 @@ class TLEOrbit:
         SGP4 in TEME (``Satrec.sgp4_array``), then :meth:`teme_to_gcrs` (the frame's slow turning, 1e-7
         rad/hour, is left out of the velocity). An empty ``t`` gives empty arrays.
 
+        Parameters
+        ----------
+        t : numpy.datetime64 or array_like of them
+            UTC times, any shape.
+
+        Returns
+        -------
+        r_m : ndarray, shape t.shape + (3,)
+            Position from the Earth's centre, m, GCRS.
+        v_m_s : ndarray, shape t.shape + (3,)
+            Velocity, m/s, GCRS.
+
         Raises
         ------
         ValueError
@@ -352,6 +562,19 @@ class TLEOrbit:
         -----
         UserWarning
             For times more than :data:`MAX_EXTRAPOLATION_DAYS` from the element set's epoch.
+
+        References
+        ----------
+        Vallado et al. 2006, "Revisiting Spacetrack Report #3" (SGP4); skyfield's ``TEME`` frame.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from pilsencube.orbit import example_orbit
+        >>> orbit = example_orbit()
+        >>> r, v = orbit.state(orbit.epoch)
+        >>> r.shape, f"{np.linalg.norm(r) / 1e3 - 6371:.1f} km up, {np.linalg.norm(v):.0f} m/s"
+        ((3,), '610.2 km up, 7558 m/s')
         """
         times = as_times(t)
         if times.size == 0:
@@ -411,7 +634,28 @@ _TLE_FIELDS = {
 
 
 def tle_checksum(line):
-    """The checksum of a TLE line: its first 68 characters' digits summed, each ``-`` counting 1, modulo 10."""
+    """The checksum of a TLE line: its first 68 characters' digits summed, each ``-`` counting 1, modulo 10.
+
+    Parameters
+    ----------
+    line : str
+        A TLE line (only its first 68 characters are read).
+
+    Returns
+    -------
+    int
+        The checksum, 0-9: what column 69 of a valid line holds.
+
+    References
+    ----------
+    Hoots & Roehrich 1980, *Spacetrack Report No. 3*, the two-line element format.
+
+    Examples
+    --------
+    >>> from pilsencube.orbit import EXAMPLE_TLE, tle_checksum
+    >>> [tle_checksum(line) for line in EXAMPLE_TLE], [line[68] for line in EXAMPLE_TLE]
+    ([1, 2], ['1', '2'])
+    """
     return sum(int(c) if c.isdigit() else c == "-" for c in line[:68]) % 10
 
 
@@ -422,10 +666,29 @@ def check_tle(line1, line2):
     number, have numbers in its numeric columns and end in the right checksum (a corrupted digit then
     gives an error, not a different orbit). Ranges: inclination 0-180 deg, mean motion > 0.
 
+    Parameters
+    ----------
+    line1, line2 : str
+        The element set's first and second lines.
+
+    Returns
+    -------
+    None
+        The lines are well formed when it returns.
+
     Raises
     ------
     ValueError
         Naming the line and what is wrong.
+
+    Examples
+    --------
+    >>> from pilsencube.orbit import EXAMPLE_TLE, check_tle
+    >>> check_tle(*EXAMPLE_TLE)  # well formed: nothing to say
+    >>> check_tle(EXAMPLE_TLE[0][:-1] + "2", EXAMPLE_TLE[1])
+    Traceback (most recent call last):
+    ...
+    ValueError: line1 fails its checksum (last digit '2', expected 1): a digit is wrong
     """
     for number, line in ((1, line1), (2, line2)):
         if not isinstance(line, str):
@@ -453,10 +716,32 @@ def check_tle(line1, line2):
 def from_tle(line1, line2, name=""):
     """:class:`TLEOrbit` from the two lines of an element set, checked (:func:`check_tle`, then SGP4).
 
+    Parameters
+    ----------
+    line1, line2 : str
+        The element set's two lines; surrounding whitespace is stripped.
+    name : str, optional
+        The object's name.
+
+    Returns
+    -------
+    TLEOrbit
+        The orbit, SGP4 initialised.
+
     Raises
     ------
     ValueError
         If the lines are not a well-formed element set or SGP4 rejects them.
+
+    Examples
+    --------
+    >>> from pilsencube.orbit import EXAMPLE_TLE, from_tle
+    >>> from_tle(*EXAMPLE_TLE, name="example").satrec.satnum
+    99999
+    >>> from_tle("1 2", "2 3")
+    Traceback (most recent call last):
+    ...
+    ValueError: line1 must be 69 characters long, got 3: '1 2'
     """
     orbit = TLEOrbit(str(line1).strip(), str(line2).strip(), name)
     if orbit.satellite.model.error:
@@ -465,12 +750,49 @@ def from_tle(line1, line2, name=""):
 
 
 def example_orbit():
-    """The book's example: :data:`EXAMPLE_TLE`, a sun-synchronous orbit at about 600 km."""
+    """The book's example: :data:`EXAMPLE_TLE`, a sun-synchronous orbit at about 600 km.
+
+    Returns
+    -------
+    TLEOrbit
+        The orbit of :data:`EXAMPLE_TLE`, named "PilsenCUBE example (SSO 600 km)".
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.orbit import example_orbit
+    >>> orbit = example_orbit()
+    >>> orbit.name, round(float(np.degrees(orbit.satrec.inclo)), 2)
+    ('PilsenCUBE example (SSO 600 km)', 97.79)
+    """
     return from_tle(*EXAMPLE_TLE, name="PilsenCUBE example (SSO 600 km)")
 
 
 def altitude_km(orbit, t):
-    """Altitude above the mean Earth radius (the package's convention), km, shape ``t.shape``."""
+    """Altitude above the mean Earth radius (the package's convention), km, shape ``t.shape``.
+
+    Parameters
+    ----------
+    orbit : TLEOrbit or CircularOrbit
+        Anything with a ``state(t) -> (r_m, v_m_s)`` method.
+    t : numpy.datetime64 or array_like of them
+        UTC times, any shape.
+
+    Returns
+    -------
+    ndarray
+        ``|r| - 6371 km``, km, the shape of ``t``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.orbit import CircularOrbit, altitude_km, example_orbit
+    >>> start = np.datetime64("2026-06-21T12:00")
+    >>> float(altitude_km(CircularOrbit(600.0, 97.8, 67.5, start), start))
+    600.0
+    >>> f"{float(altitude_km(example_orbit(), start)):.1f} km"  # SGP4's orbit is not quite circular
+    '610.2 km'
+    """
     r, _ = orbit.state(t)
     return (np.linalg.norm(r, axis=-1) - EARTH_RADIUS_M) / 1e3
 
@@ -480,6 +802,29 @@ def ground_track(orbit, t):
 
     The GCRS position is rotated into the ITRS (Earth-fixed) frame by skyfield (IAU 2006/2000A and
     the bundled Earth orientation data).
+
+    Parameters
+    ----------
+    orbit : TLEOrbit or CircularOrbit
+        Anything with a ``state(t)`` method giving GCRS positions in m.
+    t : numpy.datetime64 or array_like of them
+        UTC times, any shape.
+
+    Returns
+    -------
+    lat_deg : ndarray
+        Geodetic latitude, deg, in [-90, 90], the shape of ``t``.
+    lon_deg : ndarray
+        Longitude, deg east, in [-180, 180), the shape of ``t``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.orbit import example_orbit, ground_track, time_range
+    >>> orbit = example_orbit()
+    >>> lat, lon = ground_track(orbit, time_range(orbit.epoch, 60.0, 20.0))
+    >>> np.round(lat, 1).tolist(), np.round(lon, 1).tolist()  # northbound over the South Atlantic
+    ([-0.1, 1.1, 2.3], [-22.2, -22.4, -22.7])
     """
     from skyfield.api import wgs84  # noqa: PLC0415 (third-party, see _timescale)
     from skyfield.positionlib import Geocentric  # noqa: PLC0415
@@ -500,6 +845,31 @@ def precession_matrix(t):
     """IAU 1976 precession (Lieske et al. 1977): mean equator and equinox of J2000 -> of date, (..., 3, 3).
 
     ``v_date = P @ v_J2000``. Times UTC (as TT: 69 s is 1e-6 deg of precession).
+
+    Parameters
+    ----------
+    t : numpy.datetime64 or array_like of them
+        UTC times, any shape.
+
+    Returns
+    -------
+    ndarray, shape t.shape + (3, 3)
+        The precession matrix ``P = R3(-z) R2(theta) R3(-zeta)``, orthonormal.
+
+    References
+    ----------
+    J. H. Lieske, T. Lederle, W. Fricke, B. Morando, Astron. Astrophys. 58, 1 (1977): the angles zeta, z
+    and theta as cubic polynomials in Julian centuries from J2000.
+
+    Examples
+    --------
+    The pole has moved by about 0.15 deg from J2000 to 2026:
+
+    >>> import numpy as np
+    >>> from pilsencube.orbit import precession_matrix
+    >>> p = precession_matrix(np.datetime64("2026-06-21T12:00"))
+    >>> p.shape, f"{np.degrees(np.arccos(p[2, 2])):.3f} deg"
+    ((3, 3), '0.147 deg')
     """
     centuries = (julian_date_utc(t) - 2451545.0) / 36525.0
     arcsec = np.pi / (180 * 3600)
@@ -523,10 +893,31 @@ def sun_position_eci_m(t):
     (:func:`precession_matrix`) turns it to J2000 axes (the GCRS's, within 0.02 arcsec of frame bias).
     Nutation (< 0.005 deg) is left out. Times UTC, used as UT1 and TT (< 1e-3 deg).
 
+    Parameters
+    ----------
+    t : numpy.datetime64 or array_like of them
+        UTC times, any shape.
+
+    Returns
+    -------
+    ndarray, shape t.shape + (3,)
+        The Sun's position from the Earth's centre, m, GCRS (J2000 axes).
+
     References
     ----------
     The Astronomical Almanac, section C ("Low precision formulas for the Sun"); J. H. Lieske et al.,
     Astron. Astrophys. 58, 1 (1977).
+
+    Examples
+    --------
+    At the June solstice the Earth is near aphelion:
+
+    >>> import numpy as np
+    >>> from pilsencube.constants import ASTRONOMICAL_UNIT_M
+    >>> from pilsencube.orbit import sun_position_eci_m
+    >>> p = sun_position_eci_m(np.datetime64("2026-06-21T12:00"))
+    >>> f"{np.linalg.norm(p) / ASTRONOMICAL_UNIT_M:.4f} AU"
+    '1.0163 AU'
     """
     n = julian_date_utc(t) - 2451545.0
     mean_longitude = np.radians((280.460 + 0.9856474 * n) % 360.0)
@@ -545,6 +936,30 @@ def sun_direction_eci(t):
 
     See :func:`sun_position_eci_m` (within 0.01 deg of DE421 over 1950-2050; tested to 0.02 deg).
     From a satellite the Sun is displaced by at most r / AU = 5e-5 rad (0.003 deg) from this.
+
+    Parameters
+    ----------
+    t : numpy.datetime64 or array_like of them
+        UTC times, any shape.
+
+    Returns
+    -------
+    ndarray, shape t.shape + (3,)
+        Unit vectors to the Sun, GCRS.
+
+    References
+    ----------
+    The Astronomical Almanac, section C ("Low precision formulas for the Sun").
+
+    Examples
+    --------
+    At the June solstice the Sun stands at the obliquity of the ecliptic north of the equator:
+
+    >>> import numpy as np
+    >>> from pilsencube.orbit import sun_direction_eci
+    >>> s = sun_direction_eci(np.datetime64("2026-06-21T12:00"))
+    >>> s.shape, f"declination {np.degrees(np.arcsin(s[2])):.2f} deg"
+    ((3,), 'declination 23.43 deg')
     """
     p = sun_position_eci_m(t)
     return p / np.linalg.norm(p, axis=-1, keepdims=True)
@@ -555,6 +970,26 @@ def beta_angle_deg(orbit, t):
 
     Positive when the Sun is on the side of the orbit normal (r x v); from the osculating orbit of
     ``orbit`` at ``t`` and the Sun of that date (GCRS).
+
+    Parameters
+    ----------
+    orbit : TLEOrbit or CircularOrbit
+        Anything with a ``state(t) -> (r_m, v_m_s)`` method (GCRS).
+    t : numpy.datetime64 or array_like of them
+        UTC times, any shape.
+
+    Returns
+    -------
+    ndarray
+        The beta angle, deg, in [-90, 90], the shape of ``t``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.orbit import beta_angle_deg, example_orbit
+    >>> orbit = example_orbit()
+    >>> f"{float(beta_angle_deg(orbit, orbit.epoch)):.1f} deg"  # a 10:30 orbit at the solstice
+    '-23.8 deg'
     """
     r, v = orbit.state(t)
     normal = np.cross(r, v)
@@ -592,13 +1027,33 @@ def sunlit_fraction(position_m, sun_position_m, shadow="conical"):
     Returns
     -------
     ndarray, shape (...)
-        NaN for a position inside the Earth (a radius ``|r|`` below 6371 km: no model holds there, and a position in km
-        instead of m lands there), in both models.
+        The lit fraction, dimensionless, in [0, 1]; the broadcast batch shape. NaN for a position inside
+        the Earth (a radius ``|r|`` below 6371 km: no model holds there, and a position in km instead of m
+        lands there), in both models.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``shadow``, positions that are not real numbers or whose last axis is not 3.
 
     References
     ----------
     O. Montenbruck, E. Gill, *Satellite Orbits* (Springer 2000), sec. 3.4 (cylindrical and conical
     shadow models; the disk-overlap area of the penumbra).
+
+    Examples
+    --------
+    Over the pole, behind the Earth, and grazing the shadow's edge (penumbra) at 7000 km from the
+    Earth's centre, the Sun along +X:
+
+    >>> import numpy as np
+    >>> from pilsencube.orbit import sunlit_fraction
+    >>> sun = [1.496e11, 0.0, 0.0]
+    >>> positions = [[0.0, 0.0, 7e6], [-7e6, 0.0, 0.0], [-6.9e6, 6.37e6, 0.0]]
+    >>> np.round(sunlit_fraction(positions, sun), 3).tolist()
+    [1.0, 0.0, 0.475]
+    >>> sunlit_fraction(positions, sun, shadow="cylindrical").tolist()
+    [1.0, 0.0, 0.0]
     """
     if shadow not in SHADOWS:
         raise ValueError(f"shadow must be one of {SHADOWS}, got {shadow!r}")
@@ -659,7 +1114,23 @@ def eclipse_fraction(altitude_km, beta_deg, shadow="cylindrical", method="analyt
     ------
     ValueError
         For an altitude outside (0, 1e6] km (as :class:`CircularOrbit`: the formulae take the Sun far
-        beyond the orbit), a beta outside [-90, 90] deg, or ``samples`` not a whole number in range.
+        beyond the orbit), a beta outside [-90, 90] deg, or ``samples`` not a whole number in range, or
+        an unknown ``shadow`` or ``method``.
+
+    References
+    ----------
+    Montenbruck & Gill 2000, sec. 3.4 (the shadow models).
+
+    Examples
+    --------
+    At 600 km the cube spends 37 % of an orbit in the (cylindrical) shadow with the Sun in the orbit
+    plane, none once beta passes about 66 deg:
+
+    >>> from pilsencube.orbit import eclipse_fraction
+    >>> [round(float(f), 3) for f in eclipse_fraction(600.0, [0.0, 30.0, 70.0])]
+    [0.367, 0.345, 0.0]
+    >>> float(eclipse_fraction(600.0, 0.0, method="sampled", samples=1000))  # resolution 1/1000
+    0.367
     """
     if shadow not in SHADOWS:
         raise ValueError(f"shadow must be one of {SHADOWS}, got {shadow!r}")
@@ -733,7 +1204,37 @@ def _quaternion_product(p, q):
 
 @dataclass(frozen=True)
 class RigidBodyMotion:
-    """Torque-free motion sampled at times ``t``: ``rotation`` (body -> GCRS, one per time) and body rates."""
+    """Torque-free motion sampled at times ``t``: ``rotation`` (body -> GCRS, one per time) and body rates.
+
+    What :func:`rigid_body_motion` returns; callable as an ``attitude`` for :func:`body_scenes`.
+
+    Parameters
+    ----------
+    t : ndarray of datetime64[ns], shape (N,)
+        The sampled times, UTC.
+    rotation : scipy.spatial.transform.Rotation
+        N rotations, body -> GCRS.
+    omega_rad_s : ndarray, shape (N, 3)
+        Body rates, rad/s, body frame.
+    inertia_kg_m2 : ndarray, shape (3, 3)
+        The inertia tensor, kg m^2, body frame.
+
+    Attributes
+    ----------
+    energy_J : ndarray, shape (N,)
+        Rotational kinetic energy ``0.5 w . I w``, J.
+    angular_momentum_N_m_s : ndarray, shape (N, 3)
+        Angular momentum ``R (I w)`` in the GCRS, N m s (constant without torque).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.orbit import rigid_body_motion, time_range
+    >>> t = time_range(np.datetime64("2026-06-21T12:00"), 600.0, 60.0)
+    >>> motion = rigid_body_motion(t, [0.0, 0.0, 0.1])  # spinning about +Z at 0.1 rad/s
+    >>> len(motion.rotation), f"{motion.energy_J[0] * 1e6:.3f} uJ"
+    (10, '8.333 uJ')
+    """
 
     t: np.ndarray
     rotation: Rotation
@@ -796,6 +1297,27 @@ def rigid_body_motion(t, omega0_rad_s, initial=None, inertia_kg_m2=CUBE_INERTIA_
         rotation, bad inertia or tolerances, and motions that would turn through more than
         :data:`MAX_ROTATION_RAD` (the integrator's cost grows with the turns: ~0.3 ms a radian, so the
         bound keeps a call within seconds; split a longer motion, each part starting where the last ended).
+    RuntimeError
+        If the integrator fails.
+
+    References
+    ----------
+    Markley & Crassidis 2014, *Fundamentals of Spacecraft Attitude Determination and Control*, ch. 3
+    (Euler's equations, quaternion kinematics).
+
+    Examples
+    --------
+    A spin about a principal axis stays one: after 540 s at 0.1 rad/s the cube has turned through
+    54 rad, -146.03 deg modulo a turn, about +Z, and its energy has not moved:
+
+    >>> import numpy as np
+    >>> from pilsencube.orbit import rigid_body_motion, time_range
+    >>> t = time_range(np.datetime64("2026-06-21T12:00"), 600.0, 60.0)
+    >>> motion = rigid_body_motion(t, [0.0, 0.0, 0.1])
+    >>> f"{np.degrees(motion.rotation[-1].as_rotvec()[2]):.2f} deg"
+    '-146.03 deg'
+    >>> bool(np.ptp(motion.energy_J) <= 1e-10 * motion.energy_J[0])
+    True
     """
     times = as_times(t).reshape(-1)
     if times.size == 0:
@@ -884,6 +1406,30 @@ def nadir_pointing(orbit, t):
     Body +Z points to the zenith (away from the Earth's centre), +X along the velocity made perpendicular
     to it, +Y completes the frame (the negative orbit normal). The explorer's reference frame, nadir
     = -Z, with yaw = pitch = roll = 0.
+
+    Parameters
+    ----------
+    orbit : TLEOrbit or CircularOrbit
+        Anything with a ``state(t) -> (r_m, v_m_s)`` method (GCRS).
+    t : numpy.datetime64 or array_like of them
+        UTC times, one dimension (or one time).
+
+    Returns
+    -------
+    scipy.spatial.transform.Rotation
+        One body -> GCRS rotation per time.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.orbit import CircularOrbit, nadir_pointing, time_range
+    >>> start = np.datetime64("2026-06-21T12:00")
+    >>> orbit = CircularOrbit(600.0, 97.8, 67.5, start)
+    >>> t = time_range(start, 60.0, 20.0)
+    >>> rotation = nadir_pointing(orbit, t)
+    >>> r, _ = orbit.state(t)
+    >>> len(rotation), bool(np.allclose(rotation.apply([0.0, 0.0, -1.0]), -r / 6971e3))  # -Z at nadir
+    (3, True)
     """
     r, v = orbit.state(t)
     up = r / np.linalg.norm(r, axis=-1, keepdims=True)
@@ -893,7 +1439,32 @@ def nadir_pointing(orbit, t):
 
 
 def sun_pointing(orbit, t):
-    """Body -> GCRS rotations with face 1 (+X) at the Sun and +Z as close to the zenith as it can be."""
+    """Body -> GCRS rotations with face 1 (+X) at the Sun and +Z as close to the zenith as it can be.
+
+    Parameters
+    ----------
+    orbit : TLEOrbit or CircularOrbit
+        Anything with a ``state(t) -> (r_m, v_m_s)`` method (GCRS).
+    t : numpy.datetime64 or array_like of them
+        UTC times, one dimension (or one time).
+
+    Returns
+    -------
+    scipy.spatial.transform.Rotation
+        One body -> GCRS rotation per time (where the Sun is at the zenith or nadir, +Z along the
+        orbit normal instead).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.orbit import CircularOrbit, reference_vectors, sun_pointing, time_range
+    >>> start = np.datetime64("2026-06-21T12:00")
+    >>> orbit = CircularOrbit(600.0, 97.8, 67.5, start)
+    >>> t = time_range(start, 60.0, 20.0)
+    >>> sun, _ = reference_vectors(orbit, t)
+    >>> bool(np.allclose(sun_pointing(orbit, t).apply([1.0, 0.0, 0.0]), sun))  # face 1 at the Sun
+    True
+    """
     r, _ = orbit.state(t)
     sun = sun_position_eci_m(t) - r
     sun /= np.linalg.norm(sun, axis=-1, keepdims=True)
@@ -908,11 +1479,33 @@ def sun_pointing(orbit, t):
 def inertial_pointing(rotation, t):
     """The same body -> GCRS rotation at every time of ``t``: a cube held fixed among the stars.
 
+    Parameters
+    ----------
+    rotation : scipy.spatial.transform.Rotation
+        One determined rotation, body -> GCRS.
+    t : numpy.datetime64 or array_like of them
+        UTC times (only their number is used).
+
+    Returns
+    -------
+    scipy.spatial.transform.Rotation
+        ``rotation`` repeated, one per time of ``t``.
+
     Raises
     ------
     ValueError
         If ``rotation`` is not one scipy Rotation, or is undetermined (a NaN quaternion, as
         :func:`full_attitude` returns for undetermined scenes).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from scipy.spatial.transform import Rotation
+    >>> from pilsencube.orbit import inertial_pointing, time_range
+    >>> t = time_range(np.datetime64("2026-06-21T12:00"), 60.0, 20.0)
+    >>> held = inertial_pointing(Rotation.from_euler("z", 30.0, degrees=True), t)
+    >>> len(held), np.round(np.degrees(held.magnitude()), 6).tolist()
+    (3, [30.0, 30.0, 30.0])
     """
     if not isinstance(rotation, Rotation) or not rotation.single:
         got = f"{len(rotation)} rotations" if isinstance(rotation, Rotation) else type(rotation).__name__
@@ -924,7 +1517,31 @@ def inertial_pointing(rotation, t):
 
 
 def reference_vectors(orbit, t):
-    """The Sun (from the cube, 1 AU away) and nadir as unit vectors in the GCRS, each ``t.shape + (3,)``."""
+    """The Sun (from the cube, 1 AU away) and nadir as unit vectors in the GCRS, each ``t.shape + (3,)``.
+
+    Parameters
+    ----------
+    orbit : TLEOrbit or CircularOrbit
+        Anything with a ``state(t) -> (r_m, v_m_s)`` method (GCRS).
+    t : numpy.datetime64 or array_like of them
+        UTC times, any shape.
+
+    Returns
+    -------
+    sun : ndarray, shape t.shape + (3,)
+        Unit vectors from the cube to the Sun (parallax included), GCRS.
+    nadir : ndarray, shape t.shape + (3,)
+        Unit vectors from the cube to the Earth's centre, GCRS.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.orbit import CircularOrbit, reference_vectors
+    >>> start = np.datetime64("2026-06-21T12:00")
+    >>> sun, nadir = reference_vectors(CircularOrbit(600.0, 97.8, 67.5, start), start)
+    >>> sun.shape, f"Sun {np.degrees(np.arccos(sun @ nadir)):.1f} deg from nadir"
+    ((3,), 'Sun 148.1 deg from nadir')
+    """
     r, _ = orbit.state(t)
     return _reference_vectors(r, t)
 
@@ -940,13 +1557,16 @@ def body_scenes(orbit, attitude, t, albedo=EARTH_ALBEDO, earth_temperature_K=EAR
     Parameters
     ----------
     orbit : TLEOrbit or CircularOrbit
+        Anything with a ``state(t) -> (r_m, v_m_s)`` method (GCRS).
     attitude : Rotation or callable
         Body -> GCRS, one rotation per time of ``t`` (or a single one), or a function ``(orbit, t) ->
         Rotation`` such as :func:`nadir_pointing`, :func:`sun_pointing` or a :class:`RigidBodyMotion`.
     t : array_like of datetime64
         UTC times, one dimension.
-    albedo, earth_temperature_K
-        Passed to the :class:`pilsencube.Scene`.
+    albedo : float, optional
+        The Earth's Bond albedo (dimensionless), passed to the :class:`pilsencube.Scene`.
+    earth_temperature_K : float, optional
+        The Earth's effective temperature, K, passed to the :class:`pilsencube.Scene`.
 
     Returns
     -------
@@ -959,6 +1579,18 @@ def body_scenes(orbit, attitude, t, albedo=EARTH_ALBEDO, earth_temperature_K=EAR
     ValueError
         If ``attitude`` is not a Rotation (or a function returning one), holds a rotation count other
         than one or ``len(t)``, or holds undetermined (NaN) rotations.
+
+    Examples
+    --------
+    A nadir-pointing cube sees the Earth straight below its face 6 (-Z) all along:
+
+    >>> import numpy as np
+    >>> from pilsencube.orbit import CircularOrbit, body_scenes, nadir_pointing, time_range
+    >>> start = np.datetime64("2026-06-21T12:00")
+    >>> orbit = CircularOrbit(600.0, 97.8, 67.5, start)
+    >>> scenes = body_scenes(orbit, nadir_pointing, time_range(start, 60.0, 20.0))
+    >>> scenes.sun.shape, (np.round(scenes.nadir, 6) + 0.0).tolist()[0], scenes.altitude_km.tolist()
+    ((3, 3), [0.0, 0.0, -1.0], [600.0, 600.0, 600.0])
     """
     times = as_times(t).reshape(-1)
     rotation = attitude(orbit, times) if callable(attitude) else attitude
@@ -1049,6 +1681,36 @@ def full_attitude(sun_body, nadir_body, sun_ref, nadir_ref, sun_sigma_deg=None, 
         flattened). Undetermined scenes (a NaN direction, or Sun parallel to nadir) hold NaN quaternions:
         ``apply``, ``as_quat``, ``as_rotvec``, ``magnitude`` give NaN there (composing them with ``*`` is
         refused by scipy: use :func:`attitude_error_deg`).
+
+    Raises
+    ------
+    ValueError
+        If only one of the sigmas is given, an argument is not real numbers, a vector's last axis is not 3,
+        or the inputs do not broadcast.
+
+    References
+    ----------
+    G. Wahba, "A least squares estimate of satellite attitude", SIAM Review 7, 409 (1965); F. L. Markley,
+    "Optimal attitude matrix from two vector measurements", J. Guid. Control Dyn. 31, 765 (2008);
+    Markley & Crassidis 2014, ch. 5.
+
+    Examples
+    --------
+    The cube's true attitude is the identity; its nadir is measured 1 deg off, turned about body Y
+    (in the plane of the Sun, +X, and nadir, -Z). Equal weights split the error between the two
+    directions; with the Sun ten times better known (0.1 deg against 1 deg) the fit trusts the Sun:
+
+    >>> import numpy as np
+    >>> from scipy.spatial.transform import Rotation
+    >>> from pilsencube.orbit import attitude_error_deg, full_attitude
+    >>> sun, nadir = np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, -1.0])
+    >>> measured_nadir = Rotation.from_euler("y", 1.0, degrees=True).apply(nadir)
+    >>> equal = full_attitude(sun, measured_nadir, sun, nadir)
+    >>> weighted = full_attitude(sun, measured_nadir, sun, nadir, sun_sigma_deg=0.1, nadir_sigma_deg=1.0)
+    >>> [float(np.round(attitude_error_deg(r, Rotation.identity())[1], 4)) for r in (equal, weighted)]
+    [-0.5, -0.0099]
+    >>> full_attitude(sun, sun, sun, nadir).as_quat().tolist()  # Sun parallel to nadir: undetermined
+    [nan, nan, nan, nan]
     """
     (sb, nb, sr, nr), valid, shape = _inputs(sun_body, nadir_body, sun_ref, nadir_ref)
     if (sun_sigma_deg is None) != (nadir_sigma_deg is None):
@@ -1111,8 +1773,10 @@ def triad(sun_body, nadir_body, sun_ref, nadir_ref, primary="sun"):
 
     Parameters
     ----------
-    sun_body, nadir_body, sun_ref, nadir_ref
-        As for :func:`full_attitude`.
+    sun_body, nadir_body : array_like, shape (..., 3)
+        Measured directions in the body frame, any length (NaN where undetermined).
+    sun_ref, nadir_ref : array_like, shape (..., 3)
+        The same directions in the reference frame. Broadcast.
     primary : {"sun", "nadir"}
         The direction matched exactly: the better measured one (the Sun, for this cube).
 
@@ -1120,6 +1784,32 @@ def triad(sun_body, nadir_body, sun_ref, nadir_ref, primary="sun"):
     -------
     scipy.spatial.transform.Rotation
         As for :func:`full_attitude` (NaN quaternions where undetermined).
+
+    Raises
+    ------
+    ValueError
+        For a ``primary`` other than "sun" or "nadir", arguments that are not real numbers, a last axis
+        that is not 3, or inputs that do not broadcast.
+
+    References
+    ----------
+    H. D. Black, "A passive system for determining the attitude of a satellite", AIAA J. 2, 1350 (1964);
+    M. D. Shuster, S. D. Oh, "Three-axis attitude determination from vector observations", J. Guid.
+    Control 4, 70 (1981).
+
+    Examples
+    --------
+    The measurement of :func:`full_attitude`'s example (nadir 1 deg off about body Y): the Sun as
+    primary keeps the whole error out, nadir as primary takes all of it:
+
+    >>> import numpy as np
+    >>> from scipy.spatial.transform import Rotation
+    >>> from pilsencube.orbit import attitude_error_deg, triad
+    >>> sun, nadir = np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, -1.0])
+    >>> measured_nadir = Rotation.from_euler("y", 1.0, degrees=True).apply(nadir)
+    >>> [float(np.round(attitude_error_deg(triad(sun, measured_nadir, sun, nadir, primary=p),
+    ...                                    Rotation.identity())[1], 4) + 0.0) for p in ("sun", "nadir")]
+    [0.0, -1.0]
     """
     if primary not in ("sun", "nadir"):
         raise ValueError(f"primary must be 'sun' or 'nadir', got {primary!r}")
@@ -1144,6 +1834,13 @@ def attitude_covariance_rad2(sun_ref, nadir_ref, sun_sigma_deg, nadir_sigma_deg)
     each direction known to ``sigma_i`` per perpendicular axis), for the optimally weighted
     :func:`full_attitude`. Its trace is the expected squared rotation angle.
 
+    Parameters
+    ----------
+    sun_ref, nadir_ref : array_like, shape (..., 3)
+        The Sun's and nadir's directions in the reference frame, any length.
+    sun_sigma_deg, nadir_sigma_deg : float or array_like, shape (...)
+        One-axis standard deviation of each measured direction, deg. Broadcast with the vectors' batch.
+
     Returns
     -------
     ndarray, shape (..., 3, 3)
@@ -1154,6 +1851,21 @@ def attitude_covariance_rad2(sun_ref, nadir_ref, sun_sigma_deg, nadir_sigma_deg)
     ------
     ValueError
         If an argument is not real numbers, or the vectors' last axis is not 3, or they do not broadcast.
+
+    References
+    ----------
+    Shuster & Oh 1981 (the QUEST measurement model); Markley & Crassidis 2014, ch. 5.
+
+    Examples
+    --------
+    The Sun along +X known to 0.1 deg, nadir along -Z to 1 deg: the rotation about the Sun's axis is
+    only as good as nadir, the other two axes as good as the Sun (and nadir):
+
+    >>> import numpy as np
+    >>> from pilsencube.orbit import attitude_covariance_rad2
+    >>> p = attitude_covariance_rad2([1.0, 0.0, 0.0], [0.0, 0.0, -1.0], 0.1, 1.0)
+    >>> p.shape, np.round(np.degrees(np.sqrt(np.diag(p))), 4).tolist()  # 1-sigma per axis, deg
+    ((3, 3), [1.0, 0.0995, 0.1])
     """
     vectors = [_unit_or_nan(v, name) for v, name in ((sun_ref, "sun_ref"), (nadir_ref, "nadir_ref"))]
     sigmas = [as_float_array(s, name) for s, name in ((sun_sigma_deg, "sun_sigma_deg"),
@@ -1189,6 +1901,15 @@ def attitude_error_deg(estimated, true):
     ndarray, shape (N, 3) (or (3,) for single rotations)
         Small rotations about body X, Y, Z (roll, pitch, yaw for a nadir-pointing cube), deg; their norm
         is the total angle. NaN where ``estimated`` is undetermined.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from scipy.spatial.transform import Rotation
+    >>> from pilsencube.orbit import attitude_error_deg
+    >>> estimated = Rotation.from_rotvec([[0.0, 0.0, 0.01], [0.02, 0.0, 0.0]])  # rad
+    >>> np.round(attitude_error_deg(estimated, Rotation.identity()), 3).tolist()
+    [[0.0, 0.0, 0.573], [1.146, 0.0, 0.0]]
     """
     q_est, q_true = estimated.as_quat(), true.as_quat()
     conjugate = q_true * np.array([-1.0, -1.0, -1.0, 1.0])

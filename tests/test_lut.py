@@ -53,10 +53,12 @@ def test_tables_are_generated_from_the_rules():
 def test_lookup_matches_the_algorithm(rule, rng):
     vectors, codes = _random_vectors(rng, 5000)
     az, el = lut.lookup_cdeg(vectors, rule)
+    source = np.sum(codes < q.CODE_UNLIT, axis=-1) <= 3  # more: no single source, undetermined
+    assert np.all(az[~source] == lut.UNDEFINED) and np.all(el[~source] == lut.UNDEFINED)
     if rule == "thesis":
         ref_az, ref_el = azel_from_codes(codes)
-        np.testing.assert_array_equal(az, lut.to_cdeg(ref_az))
-        np.testing.assert_array_equal(el, lut.to_cdeg(ref_el))
+        np.testing.assert_array_equal(az[source], lut.to_cdeg(ref_az)[source])
+        np.testing.assert_array_equal(el[source], lut.to_cdeg(ref_el)[source])
     else:
         assert np.all((az == lut.UNDEFINED) | ((az >= 0) & (az < 36000)))
 
@@ -89,7 +91,8 @@ EXHAUSTIVE_PROGRAM = r"""
 /* Every 30-bit word against Python's exports: the azimuth of each (c1, c2, c3, c4) with faces 5 and 6
  * unused, the elevation of each (c5, c6) with faces 1-4 unused (row 0) or face 1 lit (row 1). Python
  * computes both, and the test checks it against this factorisation on random words; here each word
- * must give exactly that, or PC_UNDEFINED when a code is 20-30. Bits 30-31: a stride of words. */
+ * must give exactly that, or PC_UNDEFINED when a code is 20-30 or more than three faces are lit.
+ * Bits 30-31: a stride of words. */
 static int32_t az_ref[1u << 20];
 static int32_t el_ref[2][1024];
 
@@ -104,6 +107,13 @@ static int valid_word(unsigned long v)
     return 1;
 }
 
+static unsigned lit_count(unsigned long v)
+{
+    unsigned face, n = 0;
+    for (face = 0; face < 6u; ++face) n += ((v >> (5u * face)) & 31u) < 19u;
+    return n;
+}
+
 static int side_lit(unsigned long v)
 {
     unsigned face;
@@ -115,7 +125,7 @@ static int side_lit(unsigned long v)
 
 static unsigned long check(unsigned long v, unsigned long bad)
 {
-    int ok = valid_word(v);
+    int ok = valid_word(v) && lit_count(v) <= 3u;
     long az = ok ? az_ref[(v >> 10) & 0xFFFFFu] : PC_UNDEFINED;
     long el = ok ? el_ref[side_lit(v)][v & 1023u] : PC_UNDEFINED;
     if (pc_azimuth_cdeg((uint32_t)v) != az || pc_elevation_cdeg((uint32_t)v) != el) {
@@ -153,11 +163,13 @@ def _factorised_tables(rule):
 def test_python_lookup_is_the_factorised_tables(rule, rng):
     az_ref, el_ref = _factorised_tables(rule)
     words = rng.integers(0, 1 << 32, 200000, dtype=np.int64)
-    words[:100000] = q.pack(rng.choice(np.r_[np.arange(20), [31] * 6], size=(100000, 6)))
+    words[:100000] = q.pack(rng.choice(np.r_[np.arange(20), [31] * 24], size=(100000, 6)))
     words[50000:100000] ^= np.int64(1) << rng.integers(0, 32, 50000)  # one bit flipped
     codes = (words[:, None] >> (5 * np.arange(5, -1, -1))) & 31
     valid = (words < 1 << 30) & np.all((codes < 20) | (codes == 31), axis=-1)
-    assert 0.3 < valid.mean() < 0.7
+    source = np.sum(codes < 19, axis=-1) <= 3  # more faces lit: no single source
+    assert 0.3 < valid.mean() < 0.7 and 0.2 < (valid & source).mean() and (valid & ~source).mean() > 0.05
+    valid &= source
     side_lit = np.any(codes[:, :4] < 19, axis=-1).astype(int)
     az, el = lut.lookup_cdeg(words, rule)
     np.testing.assert_array_equal(az, np.where(valid, az_ref[(words >> 10) & 0xFFFFF], lut.UNDEFINED))
@@ -178,6 +190,64 @@ def test_c_header_agrees_with_python_on_every_vector(tmp_path, rule):
                     str(tmp_path / "walk.c"), "-o", str(exe)], check=True, capture_output=True, text=True)
     run = subprocess.run([str(exe), str(tmp_path / "ref.bin")], capture_output=True, text=True, timeout=600)
     assert run.returncode == 0 and run.stdout.strip().endswith("mismatches 0"), run.stdout
+
+
+WORDS_NO_SOURCE = {int(q.pack(codes)): text for codes, text in (
+    ([0] * 6, "every face at code 0"), ([0, 0, 0, 0, 0, 31], "faces 1-5 at code 0"),
+    ([2, 2, 2, 2, 4, 31], "faces 1-4 at code 2, face 5 at code 4"), ([7, 31, 7, 31, 3, 3], "1, 3, 5, 6 lit"))}
+
+
+@pytest.mark.parametrize("word", sorted(WORDS_NO_SOURCE))
+@pytest.mark.parametrize("rule", lut.RULES)
+def test_more_than_three_faces_lit_is_undetermined(word, rule, capsys):
+    """No single source lights more than three faces (one of each opposite pair): the look-up answers
+    UNDEFINED for both angles, as ``pilsencube decode`` says "undetermined" (it answered 90 deg / 90 deg
+    for 0x00000000). The words the on-board procedure makes have at most three lit faces: unchanged."""
+    assert np.sum(q.unpack(word) < q.CODE_UNLIT) > 3, WORDS_NO_SOURCE[word]
+    az, el = lut.lookup_cdeg(word, rule)
+    assert (int(az), int(el)) == (lut.UNDEFINED, lut.UNDEFINED), WORDS_NO_SOURCE[word]
+    assert main(["decode", "--json", f"0x{word:08X}", "--rule", rule]) == 0
+    import json
+
+    record = json.loads(capsys.readouterr().out)[0]
+    assert record["azimuth_deg"] is None and record["elevation_deg"] is None and record["note"]
+
+
+def test_three_faces_lit_still_decode():
+    """The boundary: three faces lit (one of each pair) is a reading, and decodes."""
+    word = int(q.pack([5, 6, 31, 31, 9, 31]))
+    assert [int(a) for a in lut.lookup_cdeg(word)] == [6250, 4750]
+    assert lut.lookup_cdeg(int(q.pack([0, 0, 19, 19, 0, 19])))[1] != lut.UNDEFINED
+
+
+def test_onboard_estimates_unchanged_for_simulated_scenes(rng):
+    """Every unique vector thesis_codes makes has at most three lit faces, so the on-board decoding of
+    simulated scenes is what it was (the extra rule only refuses words no scene makes)."""
+    from pilsencube import Scene
+    from pilsencube.attitude.thesis import thesis_codes
+    from pilsencube.scene import simulate
+
+    sun, nadir = rng.normal(size=(2, 2000, 3))
+    scene = Scene(sun=sun / np.linalg.norm(sun, axis=-1, keepdims=True),
+                  nadir=nadir / np.linalg.norm(nadir, axis=-1, keepdims=True), altitude_km=np.full(2000, 600.0))
+    for model in ("thesis", "physical"):
+        codes = thesis_codes(simulate(scene, model=model), q.quantizers_for(model, altitude_km=600.0))[0]
+        for name, c in codes.items():
+            assert np.all(np.sum(np.asarray(c) < q.CODE_UNLIT, axis=-1) <= 3), (model, name)
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc (Debian's build-essential)")
+def test_c_header_says_undetermined_for_every_face_at_code_0(tmp_path):
+    header = tmp_path / "pilsencube_lut.h"
+    header.write_text(lut.c_header("thesis"))
+    (tmp_path / "check.c").write_text(C_PROGRAM)
+    subprocess.run(["gcc", "-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror", "-I", str(tmp_path),
+                    str(tmp_path / "check.c"), "-o", str(tmp_path / "check")], check=True, capture_output=True)
+    words = sorted(WORDS_NO_SOURCE)
+    run = subprocess.run([str(tmp_path / "check")], input="\n".join(f"{w:x}" for w in words), capture_output=True,
+                         text=True, check=True)
+    answers = [line.split() for line in run.stdout.split("\n")[1044:] if line]
+    assert answers == [[str(lut.UNDEFINED)] * 2] * len(words)
 
 
 def test_memory_fits_the_aduc842():

@@ -71,7 +71,9 @@ def test_pack_unpack_round_trip(c):
 @given(codes, st.sampled_from(lut.RULES))
 def test_decode_of_a_valid_vector_is_the_rules(c, rule):
     az, el = lut.lookup_cdeg(q.pack(np.array(c)), rule)
-    if rule == "thesis":
+    if np.sum(np.array(c) < q.CODE_UNLIT) > 3:  # no single source lights more: undetermined
+        assert az == lut.UNDEFINED and el == lut.UNDEFINED
+    elif rule == "thesis":
         ref_az, ref_el = azel_from_codes(np.array(c))
         assert az == lut.to_cdeg(ref_az) and el == lut.to_cdeg(ref_el)
     assert az == lut.UNDEFINED or 0 <= az < 36000

@@ -281,6 +281,7 @@ function combine(pairs) {
 export function lookup(d, word, rule) {  // lut.lookup_cdeg for one valid unique vector
   const U = d.lut.undefined, codes = [25, 20, 15, 10, 5, 0].map((s) => Math.floor(word / 2 ** s) % 32);
   const lit = (k) => k < 19, tc = (k) => k === 31 ? 19 : k;
+  if (codes.filter(lit).length > 3) return [U, U];  // no single source lights more than three faces
   const x3 = !lit(codes[0]) && lit(codes[2]), y4 = !lit(codes[1]) && lit(codes[3]);
   const t = d.lut.azimuth[rule][tc(x3 ? codes[2] : codes[0]) * 32 + tc(y4 ? codes[3] : codes[1])];
   let az = t === U ? U : ((x3 ? (y4 ? 18000 + t : 18000 - t) : (y4 ? 36000 - t : t)) % 36000);

@@ -25,7 +25,14 @@ from .reproduce import format_table, reproduce
 
 
 class CliError(Exception):
-    pass
+    """A usage or input error of a subcommand: ``main`` prints it to stderr and returns 2.
+
+    Examples
+    --------
+    >>> from pilsencube.cli import CliError
+    >>> str(CliError("'0xZZ' is not a hexadecimal number"))
+    "'0xZZ' is not a hexadecimal number"
+    """
 
 
 def _parse_vector(text):
@@ -96,6 +103,35 @@ def main(argv=None):
 
     Results go to stdout, status messages and errors to stderr. A closed pipe (``| head -1``) ends the
     output quietly; characters the terminal's encoding cannot show are replaced, not fatal.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after the program's name, e.g. ``["decode", "0x0139CE73"]``; default
+        ``sys.argv[1:]``. Subcommands: ``reproduce [--json]``, ``lut --c FILE [--rule R]``,
+        ``decode HEX [HEX ...] [--json] [--rule R]`` (see the module's docstring).
+
+    Returns
+    -------
+    int
+        The exit status: 0 ok, 2 a usage or input error (its message on stderr). ``--help`` and
+        ``--version`` exit through ``SystemExit`` (argparse's), as for any command line.
+
+    References
+    ----------
+    Karel 2013, sec. 5.3.4 (the six 5-bit codes of the 30-bit unique vector) and 5.3.5 (the look-up tables
+    ``decode`` reads).
+
+    Examples
+    --------
+    Face 1 at code 0 (the Sun along its normal), the others unlit (code 19):
+
+    >>> from pilsencube.cli import main
+    >>> main(["decode", "0x0139CE73"])
+    0x0139CE73  codes [ 0 19 19 19 19 19]  azimuth 0.0°  elevation 0.0°
+    0
+    >>> main(["decode", "0x40000000"])  # 31 bits: the error goes to stderr
+    2
     """
     for stream in (sys.stdout, sys.stderr):
         if hasattr(stream, "reconfigure"):

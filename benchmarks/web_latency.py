@@ -50,14 +50,16 @@ def main():
         page_path = pathlib.Path(tmp) / "index.html"
         page_path.write_text(explorer_page(fragment), encoding="utf-8")
         result["load_average_1min"] = round(__import__("os").getloadavg()[0], 2)
-        browser = p.chromium.launch(executable_path=chromium.require(), args=["--headless", "--no-sandbox", "--disable-gpu"])
+        browser = p.chromium.launch(executable_path=chromium.require(),
+                                    args=["--headless", "--no-sandbox", "--disable-gpu"])
         page = browser.new_page()
         page.goto(page_path.as_uri(), wait_until="load")
         page.wait_for_function("document.querySelector('[data-pilsencube-explorer]').explorer")
         for model in ("physical", "thesis"):
             for method in ("vector", "thesis"):
                 page.evaluate(SCRIPT, [model, method, 20])  # warm-up (JIT)
-                result[f"{model}/{method}"] = {k: round(v, 3) for k, v in page.evaluate(SCRIPT, [model, method, CHANGES]).items()}
+                timings = page.evaluate(SCRIPT, [model, method, CHANGES])
+                result[f"{model}/{method}"] = {k: round(v, 3) for k, v in timings.items()}
         browser.close()
     json.dump(result, sys.stdout, indent=1)
     print()

@@ -16,7 +16,8 @@ import chromium  # tools/chromium.py (pytest's pythonpath)
 
 HTML = Path(__file__).resolve().parents[1] / "_build" / "html"
 PAGES = sorted(
-    p.relative_to(HTML).as_posix() for p in HTML.rglob("*.html") if p.relative_to(HTML).parts[0] not in ("_static", "_sources")
+    p.relative_to(HTML).as_posix() for p in HTML.rglob("*.html")
+    if p.relative_to(HTML).parts[0] not in ("_static", "_sources")
 ) if HTML.is_dir() else []
 CHAPTERS = ["book/intro.html", "notebooks/01_sources.html", "notebooks/02_detectors.html", "notebooks/03_noise.html",
             "notebooks/04_principles.html", "notebooks/05_azimuth_elevation.html", "notebooks/06_limits.html",
@@ -168,7 +169,8 @@ def test_page_renders_cleanly(server, browser, page_path):
         if h1.split("\n")[0][:30] not in title:
             problems.append(f"title {title!r} does not name the page ({h1!r})")
 
-    images = page.eval_on_selector_all("img", "els => els.map(e => [e.currentSrc || e.src, e.complete && e.naturalWidth])")
+    images = page.eval_on_selector_all("img",
+                                       "els => els.map(e => [e.currentSrc || e.src, e.complete && e.naturalWidth])")
     broken = [src for src, width in images if not width]
     if broken:
         problems.append(f"images not loaded: {broken}")
@@ -230,7 +232,8 @@ def test_code_fits_the_column(server, browser, page_path):
     _goto(page, f"{server}/{page_path}")
     wide = page.eval_on_selector_all("div.cell_input pre, .highlight pre", """els => els
         .filter(e => e.offsetParent !== null && e.scrollWidth > e.clientWidth + 1)
-        .map(e => [e.scrollWidth, e.clientWidth, e.innerText.split('\\n').reduce((a, b) => a.length > b.length ? a : b)])""")
+        .map(e => [e.scrollWidth, e.clientWidth,
+                   e.innerText.split('\\n').reduce((a, b) => a.length > b.length ? a : b)])""")
     page.close()
     assert not wide, f"{page_path}: code scrolls sideways at 1280 px:\n  " + "\n  ".join(
         f"{scroll} > {client} px: {line.strip()[:100]}" for scroll, client, line in wide)

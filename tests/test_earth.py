@@ -31,7 +31,8 @@ def _numerical_view_factor(incidence_deg, altitude_km, n=400):
 @pytest.mark.parametrize("altitude", [400.0, 600.0, 1500.0])
 @pytest.mark.parametrize("angle", [0.0, 30.0, 60.0, 80.0, 90.0, 100.0, 130.0, 150.0])
 def test_view_factor_against_numerical_integration(angle, altitude):
-    assert earth.plate_sphere_view_factor(angle, altitude) == pytest.approx(_numerical_view_factor(angle, altitude), abs=2e-4)
+    expected = _numerical_view_factor(angle, altitude)
+    assert earth.plate_sphere_view_factor(angle, altitude) == pytest.approx(expected, abs=2e-4)
 
 
 def test_view_factor_limits():
@@ -43,7 +44,8 @@ def test_view_factor_limits():
     assert np.all(np.diff(f) <= 1e-15)
     # Continuous at the full/partial boundary.
     edge = 90 - rho
-    assert earth.plate_sphere_view_factor(edge - 1e-6, 600.0) == pytest.approx(earth.plate_sphere_view_factor(edge + 1e-6, 600.0), abs=1e-7)
+    beyond = earth.plate_sphere_view_factor(edge + 1e-6, 600.0)
+    assert earth.plate_sphere_view_factor(edge - 1e-6, 600.0) == pytest.approx(beyond, abs=1e-7)
 
 
 def test_cap_quadrature_solid_angle_and_cosine_kernel(rng):
@@ -52,7 +54,8 @@ def test_cap_quadrature_solid_angle_and_cosine_kernel(rng):
     rho = earth.angular_radius_rad(600.0)
     np.testing.assert_allclose(cap.weights_sr.sum(-1), 2 * np.pi * (1 - np.cos(rho)))
     np.testing.assert_allclose(np.linalg.norm(cap.directions, axis=-1), 1)
-    assert np.all(np.degrees(np.arccos(np.clip(np.sum(cap.directions * nadir[:, None], -1), -1, 1))) <= np.degrees(rho) + 1e-9)
+    off_nadir_deg = np.degrees(np.arccos(np.clip(np.sum(cap.directions * nadir[:, None], -1), -1, 1)))
+    assert np.all(off_nadir_deg <= np.degrees(rho) + 1e-9)
     table = earth.response_table([lambda c: c], size=8192)
     kernel = earth.face_kernels(cap, table, [np.ones_like(cap.weights_sr)])[0, 0]
     incidence = np.degrees(np.arccos(np.clip(nadir @ FACE_NORMALS.T, -1, 1)))
@@ -68,7 +71,8 @@ def test_cap_integrals_are_converged(altitude, rng):
                                   det.TPS230.angular_response])
     used = earth.cap_integrals(sun, nadir, alt, table)
     fine = earth.cap_quadrature(sun, nadir, alt, 48, 96)
-    reference = earth.face_kernels(fine, table, [np.clip(fine.cos_solar_zenith, 0, None), np.ones_like(fine.weights_sr)])
+    reference = earth.face_kernels(fine, table,
+                                   [np.clip(fine.cos_solar_zenith, 0, None), np.ones_like(fine.weights_sr)])
     assert earth.CAP_NODES == (6, 16)
     for d in range(4):
         for k in range(2):
@@ -160,7 +164,8 @@ def test_tabulated_cap_integrals_edges_and_shapes(rng):
 def test_albedo_irradiance_uses_the_cap_integral(rng):
     sun, nadir = random_unit_vectors(rng, 20), random_unit_vectors(rng, 20)
     kernel = earth.cap_integrals(sun, nadir, np.full(20, 600.0), earth.response_table([lambda c: c]))[0, 0]
-    np.testing.assert_allclose(earth.albedo_irradiance_W_m2(sun, nadir, 600.0, albedo=0.25), 1361 * 0.25 / np.pi * kernel,
+    np.testing.assert_allclose(earth.albedo_irradiance_W_m2(sun, nadir, 600.0, albedo=0.25),
+                               1361 * 0.25 / np.pi * kernel,
                                rtol=1e-12)
 
 
@@ -190,7 +195,8 @@ def test_earth_ir_spectral_irradiance_integrates_to_sigma_t4_f():
     lam = np.geomspace(1e-6, 1e-3, 20001)
     spectral = earth.earth_ir_spectral_irradiance(lam, np.array([0.0, 70.0]), 600.0, 288.0)
     assert spectral.shape == (2, lam.size)
-    np.testing.assert_allclose(np.trapezoid(spectral, lam, axis=-1), earth.earth_ir_irradiance_W_m2(np.array([0.0, 70.0]), 600.0), rtol=1e-4)
+    np.testing.assert_allclose(np.trapezoid(spectral, lam, axis=-1),
+                               earth.earth_ir_irradiance_W_m2(np.array([0.0, 70.0]), 600.0), rtol=1e-4)
     assert earth.earth_ir_irradiance_W_m2(0.0, 600.0) == pytest.approx(5.670374419e-8 * 288.0**4 * (6371 / 6971) ** 2)
 
 

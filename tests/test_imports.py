@@ -51,7 +51,8 @@ def test_the_walk_sees_the_package():
 
 
 def test_no_function_level_import_inside_the_package():
-    nested = [f"{name}:{line} imports {target}" for name, edges in GRAPH.items() for target, line, top in edges if not top]
+    nested = [f"{name}:{line} imports {target}"
+              for name, edges in GRAPH.items() for target, line, top in edges if not top]
     assert not nested, "function-level imports of package modules (hoist them): " + "; ".join(nested)
 
 

@@ -9,7 +9,8 @@ from pilsencube.electronics import THESIS_ELECTRONICS as T
 
 def test_thesis_numbers():
     assert noise.noise_budget("BPW", convention="thesis")["total"] == pytest.approx(7.21e-6, rel=5e-3)
-    assert noise.noise_budget("EPD", convention="thesis", method="two_impedances")["total"] == pytest.approx(37.529e-6, rel=5e-3)
+    budget = noise.noise_budget("EPD", convention="thesis", method="two_impedances")
+    assert budget["total"] == pytest.approx(37.529e-6, rel=5e-3)
     assert noise.noise_budget("EPD", convention="thesis", method="nep")["total"] == pytest.approx(35.459e-6, rel=5e-3)
     assert noise.noise_budget("TPS", convention="thesis")["total"] == pytest.approx(8.3e-6, rel=5e-3)
     assert noise.thesis_snr_db(0.5852, 7.21e-6) == pytest.approx(104.2, abs=0.05)
@@ -49,7 +50,8 @@ def test_thermopile_datasheet_noise_is_its_johnson_noise():
     assert johnson == pytest.approx(40e-9, rel=0.03)
     b = noise.noise_budget("TPS", temperature_K=298.15)
     assert b["detector"] == 0 and b["shot"] == 0
-    assert b["thermal"] == pytest.approx(np.sqrt(4 * BOLTZMANN_J_K * 298.15 * 110e3 * np.pi / 2 * T.tps.preamp.bandwidth_hz))
+    noise_bandwidth_hz = np.pi / 2 * T.tps.preamp.bandwidth_hz
+    assert b["thermal"] == pytest.approx(np.sqrt(4 * BOLTZMANN_J_K * 298.15 * 110e3 * noise_bandwidth_hz))
 
 
 def test_averaging_with_and_without_dither():
@@ -62,7 +64,8 @@ def test_averaging_with_and_without_dither():
     # Dither (LSB/2 rms) is a variance of its own; with it the quantisation averages like noise (to 1e-4:
     # at LSB/2 of noise the quantisation error is not yet exactly uniform and independent).
     assert dithered["dither"] == pytest.approx(2.5 / 4096 / 2 / 4.3) and plain["dither"] == 0
-    assert dithered["total"] == pytest.approx(np.sqrt(plain["analog"] ** 2 + dithered["dither"] ** 2 + q**2) / 4, rel=1e-3)
+    expected = np.sqrt(plain["analog"] ** 2 + dithered["dither"] ** 2 + q**2) / 4
+    assert dithered["total"] == pytest.approx(expected, rel=1e-3)
     assert single["total"] == pytest.approx(single["single_sample"])
 
 

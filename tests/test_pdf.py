@@ -59,6 +59,7 @@ def _dark_fraction(page_number):
 
 def test_a_page_with_a_figure_has_a_picture_on_it(pages):
     # A figure's page carries far more ink than a page of text alone.
-    figure_page = next(n for n, lines in enumerate(pages, start=1) if any(line.startswith("Fig. 1.1") for line in lines))
+    figure_page = next(n for n, lines in enumerate(pages, start=1)
+                       if any(line.startswith("Fig. 1.1") for line in lines))
     text_page = next(n for n, lines in enumerate(pages, start=1) if lines and "Further reading" in " ".join(lines))
     assert _dark_fraction(figure_page) > 1.5 * _dark_fraction(text_page)

@@ -39,10 +39,10 @@ def test_every_public_function_has_a_test():
     assert not missing, f"plotting functions without a test: {missing}"
 
 
-FIGURE_FUNCTIONS = ("earth_angular_diameter", "view_factors", "albedo_and_earth_ir", "table_c1_currents", "table_c2_snr",
-                    "thesis_circuit_adc_voltage", "proposed_circuit", "angle_uncertainty", "body_frame_cube",
-                    "sources_on_cube", "tps_earth_vs_sun", "published_quantizers", "thesis_flowcharts", "lookup_tables",
-                    "rule_azimuth_error_map", "error_maps")
+FIGURE_FUNCTIONS = ("earth_angular_diameter", "view_factors", "albedo_and_earth_ir", "table_c1_currents",
+                    "table_c2_snr", "thesis_circuit_adc_voltage", "proposed_circuit", "angle_uncertainty",
+                    "body_frame_cube", "sources_on_cube", "tps_earth_vs_sun", "published_quantizers",
+                    "thesis_flowcharts", "lookup_tables", "rule_azimuth_error_map", "error_maps")
 
 
 def test_figure_functions_document_that_they_return_the_figure():
@@ -431,7 +431,8 @@ def test_error_maps():
 
 def test_bound_maps():
     az, el = np.array([10.0, 100.0, 200.0]), np.array([0.0, 30.0, -45.0])
-    fig = plotting.bound_maps([(az, el, np.array([0.01, np.nan, 2.0]), "Sun"), (az, el, np.array([0.1, 0.2, 0.3]), "Earth")])
+    fig = plotting.bound_maps([(az, el, np.array([0.01, np.nan, 2.0]), "Sun"),
+                               (az, el, np.array([0.1, 0.2, 0.3]), "Earth")])
     maps = [ax for ax in fig.axes if ax.get_title()]
     assert [ax.get_title() for ax in maps] == ["Sun", "Earth"]
     _unit(maps[0].get_xlabel(), "°")

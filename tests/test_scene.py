@@ -189,7 +189,8 @@ def test_albedo_is_simulate_without_the_sun(model, rng):
     from pilsencube import scene
 
     n = scene.BLOCK + 7  # across a block boundary
-    s = pc.Scene(sun=random_unit_vectors(rng, n), nadir=random_unit_vectors(rng, n), altitude_km=rng.uniform(400, 900, n))
+    s = pc.Scene(sun=random_unit_vectors(rng, n), nadir=random_unit_vectors(rng, n),
+                 altitude_km=rng.uniform(400, 900, n))
     want = pc.simulate(s, model, sun_direct=False)
     for got, name in zip(scene.albedo_A(s, model), ("epd_A", "bpw_A")):
         np.testing.assert_allclose(got, getattr(want, name), rtol=1e-12, atol=1e-25, err_msg=name)
@@ -278,7 +279,8 @@ def test_face_sweep_geometry():
     assert face_sweep(np.zeros((2, 3)), "sun").epd_A.shape == (2, 3, 6)
 
 
-@pytest.mark.parametrize("kwargs, name", [(dict(angle_deg=[190.0]), "angle_deg"), (dict(angle_deg=[np.nan]), "angle_deg"),
+@pytest.mark.parametrize("kwargs, name", [(dict(angle_deg=[190.0]), "angle_deg"),
+                                          (dict(angle_deg=[np.nan]), "angle_deg"),
                                           (dict(angle_deg=[0.0], source="moon"), "source")])
 def test_face_sweep_rejects_bad_input(kwargs, name):
     with pytest.raises(ValueError, match=name):

@@ -53,7 +53,8 @@ def test_am0_total_is_the_solar_constant_and_continuous():
 
 def test_solar_blackbody_total():
     lam = np.geomspace(50e-9, 1e-3, 100001)
-    assert np.trapezoid(spectra.solar_blackbody_irradiance(lam, SUN_TEMPERATURE_K), lam) == pytest.approx(1361, rel=0.005)
+    total = np.trapezoid(spectra.solar_blackbody_irradiance(lam, SUN_TEMPERATURE_K), lam)
+    assert total == pytest.approx(1361, rel=0.005)
 
 
 @pytest.mark.parametrize("bad", [0.0, -1.0, np.nan])

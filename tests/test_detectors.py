@@ -1,3 +1,5 @@
+from collections.abc import Mapping, MutableMapping
+
 import numpy as np
 import pytest
 
@@ -107,3 +109,60 @@ def test_tps_calibration_reproduces_the_datasheet_table():
         assert det.tps_apparent_temperature_C(output) == pytest.approx(t_c, abs=0.05)
     with pytest.raises(ValueError, match="25 deg C"):
         det.tps_calibration(300.0)
+
+
+def _walk(value, path):
+    """Every mapping, sequence and array reachable from ``value``, with its path."""
+    yield path, value
+    if isinstance(value, det.Detector):
+        yield from _walk(value.datasheet, f"{path}.datasheet")
+    elif isinstance(value, Mapping):
+        for key, item in value.items():
+            yield from _walk(item, f"{path}[{key!r}]")
+    elif isinstance(value, (list, tuple)):
+        for i, item in enumerate(value):
+            yield from _walk(item, f"{path}[{i}]")
+
+
+def test_module_tables_are_read_only():
+    """The datasheet dicts, DETECTORS and the TPS grids cannot be written (issue 22: a caller's slip,
+    ``det.EPD365.datasheet["peak_A_W"] = 1``, changed every later result of the session)."""
+    tables = {name: value for name, value in vars(det).items()
+              if name.lstrip("_").isupper() and isinstance(value, (Mapping, list, tuple, np.ndarray, det.Detector))}
+    assert {"DETECTORS", "EPD365", "BPW21", "TPS230", "_TPS_WAVELENGTH_M", "_TPS_TEMPERATURE_K"} <= set(tables)
+    seen = 0
+    for name, table in tables.items():
+        for path, value in _walk(table, name):
+            seen += 1
+            assert not isinstance(value, (dict, list, MutableMapping)), path
+            if isinstance(value, Mapping):
+                key = next(iter(value))
+                before = value[key]
+                with pytest.raises(TypeError):
+                    value[key] = 0.0
+                with pytest.raises((TypeError, AttributeError)):
+                    value.pop(key)
+                assert value[key] is before, path
+            if isinstance(value, np.ndarray):
+                assert not value.flags.writeable, path
+                with pytest.raises(ValueError, match="read-only"):
+                    value[0] = 0.0
+    assert seen > 30
+    assert det.EPD365.datasheet["peak_A_W"] == 0.07 and det.DETECTORS["epd"] is det.EPD365
+
+
+def test_read_only_datasheets_still_copy_and_pickle():
+    """Unlike a mappingproxy, the datasheets copy: deepcopy and asdict of a Detector (or of electronics holding
+    one) work as before, and give the same values."""
+    import copy
+    import dataclasses
+    import pickle
+
+    from pilsencube.electronics import THESIS_ELECTRONICS
+
+    copied = copy.deepcopy(THESIS_ELECTRONICS)
+    assert dataclasses.asdict(copied).keys() == dataclasses.asdict(THESIS_ELECTRONICS).keys()
+    sheet = copy.deepcopy(det.TPS230).datasheet
+    assert sheet["responsivity_V_W"] == 42.0 and np.array_equal(sheet["table_output_V"], td.TPS230_TABLE_OUTPUT_V)
+    assert dict(pickle.loads(pickle.dumps(det.BPW21.datasheet))) == dict(det.BPW21.datasheet)
+    assert dict(det.TPS230.datasheet)["responsivity_V_W"] == 42.0

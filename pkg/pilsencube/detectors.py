@@ -116,6 +116,31 @@ class Detector:
         return integrate_spectrum(wavelength_m, self.spectral_response(np.asarray(wavelength_m)) * spectral_irradiance)
 
 
+class _Datasheet(Mapping):
+    """A read-only mapping (no item assignment), which, unlike ``types.MappingProxyType``, copies and
+    pickles: ``copy.deepcopy`` and ``dataclasses.asdict`` of a Detector, or of electronics holding one, work."""
+
+    __slots__ = ("_items",)
+
+    def __init__(self, items=()):
+        self._items = dict(items)
+
+    def __getitem__(self, key):
+        return self._items[key]
+
+    def __iter__(self):
+        return iter(self._items)
+
+    def __len__(self):
+        return len(self._items)
+
+    def __repr__(self):
+        return f"{type(self).__name__}({self._items!r})"
+
+    def __reduce__(self):
+        return type(self), (self._items,)
+
+
 def cosine_power_response(half_sensitivity_deg):
     """Angular response cos(theta)^n with n set so that it is 0.5 at ``half_sensitivity_deg``.
 
@@ -216,9 +241,9 @@ EPD365 = Detector(
     area_m2=1.2e-6,
     spectral_response=_skewed_peak(365e-9, 0.07, 245e-9, 400e-9, 0.01, _epd_exponent()),
     angular_response=cosine_power_response(50.0),
-    datasheet={"peak_m": 365e-9, "peak_A_W": 0.07, "range_1pct_m": (245e-9, 400e-9), "fwhm_m": 85e-9,
-               "acceptance_50pct_deg": 50.0, "shunt_ohm": (150e9, 200e9), "nep_W_rtHz": 1.8e-14,
-               "capacitance_F": 250e-12},
+    datasheet=_Datasheet({"peak_m": 365e-9, "peak_A_W": 0.07, "range_1pct_m": (245e-9, 400e-9),
+                          "fwhm_m": 85e-9, "acceptance_50pct_deg": 50.0, "shunt_ohm": (150e9, 200e9),
+                          "nep_W_rtHz": 1.8e-14, "capacitance_F": 250e-12}),
 )
 """EPD-365 (Epigap, GaP Schottky + UG-11). Spectral response: a peak of 0.07 A/W at 365 nm with
 generalised-Gaussian flanks ``exp(-(|d|/w)^p)``, one exponent p (~3.2) for both sides, widths set so the
@@ -231,8 +256,9 @@ BPW21 = Detector(
     area_m2=7.34e-6,
     spectral_response=_skewed_peak(550e-9, 0.34, 350e-9, 820e-9, 0.10, 2.0),
     angular_response=cosine_power_response(55.0),
-    datasheet={"peak_m": 550e-9, "peak_A_W": 0.34, "range_10pct_m": (350e-9, 820e-9), "half_angle_deg": 55.0,
-               "area_thesis_m2": 7.5e-6, "nep_W_rtHz": 7.2e-14, "capacitance_F": 580e-12, "voc_V_1000lx": 0.4},
+    datasheet=_Datasheet({"peak_m": 550e-9, "peak_A_W": 0.34, "range_10pct_m": (350e-9, 820e-9),
+                          "half_angle_deg": 55.0, "area_thesis_m2": 7.5e-6, "nep_W_rtHz": 7.2e-14,
+                          "capacitance_F": 580e-12, "voc_V_1000lx": 0.4}),
 )
 """BPW 21 (Siemens/Osram, V(lambda)-adapted Si). Spectral response: 0.34 A/W at 550 nm, Gaussian flanks
 set to 10 % at 350 and 820 nm (the datasheet's range); no 50 % points are given, so the Gaussian
@@ -255,16 +281,18 @@ TPS230 = Detector(
     area_m2=0.2e-6,
     spectral_response=_tps_filter,
     angular_response=_tps_angular_response,
-    datasheet={"responsivity_V_W": 42.0, "noise_V_rtHz": 40e-9, "fov_50pct_deg": 82.0,
-               "resistance_ohm": (85e3, 135e3), "time_constant_s": 15e-3, "cut_on_m": 5.5e-6,
-               "table_object_C": td.TPS230_TABLE_OBJECT_C, "table_output_V": td.TPS230_TABLE_OUTPUT_V},
+    datasheet=_Datasheet({"responsivity_V_W": 42.0, "noise_V_rtHz": 40e-9, "fov_50pct_deg": 82.0,
+                          "resistance_ohm": (85e3, 135e3), "time_constant_s": 15e-3, "cut_on_m": 5.5e-6,
+                          "table_object_C": td.TPS230_TABLE_OBJECT_C,
+                          "table_output_V": td.TPS230_TABLE_OUTPUT_V}),
 )
 """TPS 230 (PerkinElmer thermopile, 5.5 um long-pass). Spectral response: the filter transmittance
 of ``_tps_filter`` (the absorber is taken as black). Angular response: the thesis's pchip curve
 (scripts D.2-D.4), 0.5 at 40 deg, consistent with the datasheet's 82 deg FOV at 50 %."""
 
-#: The three detectors by their short names, ``"epd"``, ``"bpw"`` and ``"tps"``.
-DETECTORS = {"epd": EPD365, "bpw": BPW21, "tps": TPS230}
+#: The three detectors by their short names, ``"epd"``, ``"bpw"`` and ``"tps"`` (read-only, as are their
+#: datasheets: a caller's slip would change every later result of the session).
+DETECTORS = MappingProxyType({"epd": EPD365, "bpw": BPW21, "tps": TPS230})
 
 
 def relative_sensitivity_of(name, incidence_deg):
@@ -564,6 +592,9 @@ def thesis_tps_sun_K(sun_angle_deg):
 
 _TPS_WAVELENGTH_M = np.geomspace(3e-6, 200e-6, 1500)
 _TPS_TEMPERATURE_K = np.arange(1.0, 2001.0, 1.0)
+for _grid in (_TPS_WAVELENGTH_M, _TPS_TEMPERATURE_K):
+    _grid.setflags(write=False)
+del _grid
 
 
 @lru_cache(maxsize=1)

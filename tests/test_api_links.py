@@ -4,7 +4,7 @@ Static: the code cells' calls of package functions and classes (``pc.simulate(``
 ``face_sweep(`` imported from ``pilsencube.scene``) name the modules the chapter uses; its Markdown must
 hold a MyST cross-reference ({func}, {class}, {mod}, ...) to an object of each of those modules. Every
 such reference must name a public object that exists, with the role of its kind; the book's
-``--nitpick`` build checks the same against the API pages, this finds it in a second.
+``--nitpick`` build checks the same against the API pages; this finds it in seconds, without a build.
 """
 import ast
 import importlib

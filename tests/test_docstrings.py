@@ -29,6 +29,8 @@ COMPLETE: set[str] = {
     "pilsencube.reproduce",
     "pilsencube.spectra",
     "pilsencube.thesis_data",
+    "pilsencube.web",
+    "pilsencube.web.data",
 }
 
 

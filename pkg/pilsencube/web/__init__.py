@@ -26,7 +26,29 @@ _counter = itertools.count()
 
 
 def asset(name):
-    """Text of a file shipped with this package (``explorer.js``, ``explorer.css``)."""
+    """Text of a file shipped with this package (``explorer.js``, ``explorer.css``).
+
+    Parameters
+    ----------
+    name : str
+        The file's name inside ``pilsencube/web``.
+
+    Returns
+    -------
+    str
+        Its text (UTF-8).
+
+    Raises
+    ------
+    FileNotFoundError
+        If the package ships no such file.
+
+    Examples
+    --------
+    >>> from pilsencube.web import asset
+    >>> asset("explorer.js").splitlines()[0][:40]
+    '// PilsenCUBE explorer without a kernel:'
+    """
     return resources.files(__package__).joinpath(name).read_text(encoding="utf-8")
 
 
@@ -49,6 +71,27 @@ def explorer_html(compact=False, models=None, **initial_values):
     str
         ``<div data-pilsencube-explorer>`` with its ``<style>``, the data (``<script type="application/json">``)
         and an inline ES module that mounts the explorer.
+
+    Raises
+    ------
+    ValueError
+        For an unknown control, a slider value outside its range (:data:`pilsencube.geometry.EXPLORER_SLIDERS`),
+        an unknown ``method``, ``models`` naming none of the known models, or a ``model`` that is not among
+        ``models``.
+
+    Examples
+    --------
+    The compact explorer carries the thesis model's data only, so it is small and quick to make (the
+    full one, with the physical model's tables, takes seconds and half a megabyte):
+
+    >>> from pilsencube.web import explorer_html
+    >>> fragment = explorer_html(compact=True, sun_az_deg=45.0)
+    >>> fragment.startswith("<div"), fragment.count("data-pilsencube-explorer"), len(fragment) < 200_000
+    (True, 1, True)
+    >>> explorer_html(compact=True, sun_el_deg=95.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: sun_el_deg must be ...within [-90, 90], got 95.0
     """
     unknown = set(initial_values) - set(CONTROLS)
     if unknown:
@@ -86,9 +129,30 @@ mount(root, root.querySelector("script.pc-data").textContent, {init}, {options})
 
 
 def explorer_page(*explorers, title="PilsenCUBE explorer"):
-    """A complete HTML page around ``explorers`` (fragments from :func:`explorer_html`), for tests and benchmarks."""
+    """A complete HTML page around ``explorers`` (fragments from :func:`explorer_html`), for tests and benchmarks.
+
+    Parameters
+    ----------
+    *explorers : str
+        HTML fragments, placed in the body one after another.
+    title : str, optional
+        The page's title (HTML-escaped here).
+
+    Returns
+    -------
+    str
+        An HTML5 document (``<!doctype html>``, UTF-8).
+
+    Examples
+    --------
+    >>> from pilsencube.web import explorer_page
+    >>> page = explorer_page("<p>one</p>", "<p>two</p>", title="Faces & codes")
+    >>> page[:15], "<title>Faces &amp; codes</title>" in page
+    ('<!doctype html>', True)
+    """
     body = "\n".join(explorers)
-    return f"<!doctype html><html lang=en><head><meta charset=utf-8><title>{html.escape(title)}</title></head><body>{body}</body></html>"
+    return (f"<!doctype html><html lang=en><head><meta charset=utf-8><title>{html.escape(title)}</title></head>"
+            f"<body>{body}</body></html>")
 
 
 __all__ = ["explorer_html", "explorer_page", "asset"]

@@ -60,6 +60,7 @@ sphinx:
     numpydoc_show_class_members: false  # a class's methods are documented once, under it
     numpydoc_class_members_toctree: false
     add_module_names: false
+    html_use_index: false  # no genindex page: the API reference's pages and the search are the index
     autodoc_member_order: bysource
     # The book builds offline: numpy's, scipy's, ... inventories cannot be fetched, so references to their
     # objects in the docstrings' types stay plain text; every pilsencube reference must resolve.

@@ -99,6 +99,7 @@ def test_glossary_defines_the_terms_the_chapters_use(pages, browser, server):  #
     page = browser.new_page()
     page.goto(f"{server}/{GLOSSARY}", wait_until="load")
     defined = page.eval_on_selector_all("dl.glossary dt", "els => els.map(e => e.innerText.trim())")
+    defined = [term.replace("\u2019", "'") for term in defined]  # Sphinx's smart quotes: Wahba’s
     page.close()
     missing = [t for t in REQUIRED_TERMS if t not in defined]
     assert not missing, f"glossary lacks {missing}"

@@ -3,6 +3,7 @@ with poppler-utils (pdftotext, pdftoppm) as a reader's viewer would show them.""
 import re
 import shutil
 import subprocess
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -48,18 +49,20 @@ def test_figures_and_equations_are_printed(pages):
     assert "$$" not in text and "\\frac" not in text, "raw TeX in the PDF"
 
 
-def _dark_fraction(page_number):
-    """The share of a page's pixels that are not near-white, from pdftoppm's greyscale PGM."""
-    pgm = subprocess.run(["pdftoppm", "-r", "30", "-gray", "-f", str(page_number), "-l", str(page_number), str(PDF)],
-                         capture_output=True, check=True).stdout
-    header = re.match(rb"P5\s+(\d+)\s+(\d+)\s+255\s", pgm)
-    pixels = pgm[header.end():]
-    return sum(1 for value in pixels if value < 200) / len(pixels)
+def _drawn_paths(page_number):
+    """The vector paths drawn on a page (pdftocairo's SVG of it, less the glyph definitions): a figure's lines,
+    markers and axes are hundreds of them; a page of text has almost none."""
+    with tempfile.TemporaryDirectory() as tmp:
+        svg = Path(tmp) / "page.svg"
+        subprocess.run(["pdftocairo", "-svg", "-f", str(page_number), "-l", str(page_number), str(PDF), str(svg)],
+                       check=True)
+        body = re.sub(r"<defs>.*?</defs>", "", svg.read_text(), flags=re.S)
+    return body.count("<path")
 
 
-def test_a_page_with_a_figure_has_a_picture_on_it(pages):
-    # A figure's page carries far more ink than a page of text alone.
+def test_a_page_with_a_figure_has_the_figure_drawn_on_it(pages):
     figure_page = next(n for n, lines in enumerate(pages, start=1)
                        if any(line.startswith("Fig. 1.1") for line in lines))
-    text_page = next(n for n, lines in enumerate(pages, start=1) if lines and "Further reading" in " ".join(lines))
-    assert _dark_fraction(figure_page) > 1.5 * _dark_fraction(text_page)
+    text_page = next(n for n, lines in enumerate(pages, start=1) if "Further reading" in lines)
+    assert _drawn_paths(figure_page) > 150, "Fig. 1.1's page has no figure drawn on it"
+    assert _drawn_paths(text_page) < 20

@@ -31,6 +31,7 @@ COMPLETE: set[str] = {
     "pilsencube.thesis_data",
     "pilsencube.web",
     "pilsencube.web.data",
+    "pilsencube.widgets",
 }
 
 

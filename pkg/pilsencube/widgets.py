@@ -23,6 +23,38 @@ def body_scene(sun_az_deg, sun_el_deg, yaw_deg, pitch_deg, roll_deg, altitude_km
     """The scene in the body frame for the explorer's controls and the rotation body -> reference.
 
     See :func:`pilsencube.geometry.body_vectors`; any argument may be an array (a batch of settings).
+
+    Parameters
+    ----------
+    sun_az_deg, sun_el_deg : float or array_like
+        The Sun's azimuth and elevation in the reference frame (nadir = -Z_ref), deg; elevation within
+        [-90, 90].
+    yaw_deg, pitch_deg, roll_deg : float or array_like
+        The cube's intrinsic Z-Y-X attitude, deg.
+    altitude_km : float or array_like
+        Altitude above the mean Earth radius, km. All six broadcast.
+
+    Returns
+    -------
+    scene : pilsencube.Scene
+        ``sun`` and ``nadir`` as body-frame unit vectors, shape (..., 3), and ``altitude_km``.
+    rotation : scipy.spatial.transform.Rotation
+        Body -> reference; one rotation for scalar input, else one per setting (flattened).
+
+    Raises
+    ------
+    ValueError
+        From :func:`pilsencube.geometry.body_vectors` (an angle not a finite real number, ``sun_el_deg``
+        outside [-90, 90], shapes that do not broadcast) or from the Scene (a bad altitude).
+
+    Examples
+    --------
+    >>> from pilsencube.widgets import body_scene
+    >>> scene, rotation = body_scene(30.0, 20.0, 0.0, 0.0, 0.0, 600.0)  # the cube unrotated
+    >>> scene.sun.round(3).tolist(), scene.nadir.tolist(), float(scene.altitude_km)
+    ([0.814, 0.47, 0.342], [0.0, 0.0, -1.0], 600.0)
+    >>> body_scene([0.0, 90.0], 0.0, 0.0, 0.0, 0.0, 600.0)[0].sun.shape  # two settings at once
+    (2, 3)
     """
     sun, nadir, rotation = body_vectors(sun_az_deg, sun_el_deg, yaw_deg, pitch_deg, roll_deg)
     return Scene(sun=sun, nadir=nadir, altitude_km=altitude_km), rotation
@@ -38,10 +70,17 @@ class CubeExplorer:
         ``altitude_km`` (sliders: values outside their range are clamped by the widget), ``model``
         ("thesis" / "physical"), ``electronics`` (realistic ADC readout on/off), ``method``
         ("thesis" / "vector").
-    scene, readings, estimate
-        The current scene (body frame), its readings and the estimate; updated before a control's
-        callback returns.
+    scene : pilsencube.Scene
+        The current scene in the body frame (one scene).
+    readings : pilsencube.Readings
+        Its simulated readings (18 of them: three detectors on six faces).
+    estimate : pilsencube.Estimate
+        The estimate from those readings; ``scene``, ``readings`` and ``estimate`` are updated before a
+        control's callback returns.
+    rotation : scipy.spatial.transform.Rotation
+        The current attitude, body -> reference.
     figure : matplotlib.figure.Figure
+        The cube (body frame) and the codes above, the three detectors' bars below; 6.9 in wide.
     widget : ipywidgets.Widget
         The container to display.
 
@@ -50,7 +89,27 @@ class CubeExplorer:
     seed : int
         Seed of the noise generator (realistic electronics).
     **values
-        Initial control values.
+        Initial control values, by the names of ``controls`` (sliders in deg and km).
+
+    Raises
+    ------
+    ValueError
+        For a control name that is not one of ``controls``.
+
+    Examples
+    --------
+    The Sun straight in front of face 1, the cube unrotated: the estimate finds it exactly.
+
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube.geometry import angle_between_deg
+    >>> from pilsencube.widgets import CubeExplorer
+    >>> explorer = CubeExplorer(model="thesis", sun_az_deg=0.0, sun_el_deg=0.0, yaw_deg=0.0, pitch_deg=0.0,
+    ...                         roll_deg=0.0)
+    >>> f"Sun error {float(angle_between_deg(explorer.estimate.sun_vector, explorer.scene.sun)):.1f} deg"
+    'Sun error 0.0 deg'
+    >>> len(explorer.figure.axes)  # the cube, the code table, three bar charts
+    5
+    >>> plt.close(explorer.figure)
     """
 
     def __init__(self, seed=0, **values):
@@ -58,12 +117,13 @@ class CubeExplorer:
         import matplotlib.pyplot as plt
 
         self.rng = np.random.default_rng(seed)
-        self.controls = {name: w.FloatSlider(value=d, min=lo, max=hi, step=st, description=name, continuous_update=False,
-                                             style={"description_width": "90px"})
+        self.controls = {name: w.FloatSlider(value=d, min=lo, max=hi, step=st, description=name,
+                                             continuous_update=False, style={"description_width": "90px"})
                          for name, (lo, hi, st, d) in SLIDERS.items()}
         self.controls["model"] = w.Dropdown(options=["thesis", "physical"], value="physical", description="model")
         self.controls["electronics"] = w.Checkbox(value=False, description="realistic electronics")
-        self.controls["method"] = w.Dropdown(options=["thesis", "vector", "least_squares"], value="vector", description="estimator")
+        self.controls["method"] = w.Dropdown(options=["thesis", "vector", "least_squares"], value="vector",
+                                             description="estimator")
         unknown = set(values) - set(self.controls)
         if unknown:
             raise ValueError(f"unknown controls {sorted(unknown)}; expected some of {sorted(self.controls)}")
@@ -84,18 +144,70 @@ class CubeExplorer:
 
     # ------------------------------------------------------------------ computation
     def values(self):
+        """The controls' current values.
+
+        Returns
+        -------
+        dict
+            Control name -> value: the sliders' floats (deg, km), ``model`` and ``method`` (str),
+            ``electronics`` (bool).
+
+        Examples
+        --------
+        >>> import matplotlib.pyplot as plt
+        >>> from pilsencube.widgets import CubeExplorer
+        >>> explorer = CubeExplorer(model="thesis", altitude_km=800.0)
+        >>> explorer.values()["altitude_km"], explorer.values()["method"]
+        (800.0, 'vector')
+        >>> plt.close(explorer.figure)
+        """
         return {name: c.value for name, c in self.controls.items()}
 
     def compute(self):
-        """Recompute ``scene``, ``readings`` and ``estimate`` from the controls (no drawing)."""
+        """Recompute ``scene``, ``readings`` and ``estimate`` from the controls (no drawing).
+
+        Returns
+        -------
+        None
+            The results are set on the explorer (``scene``, ``rotation``, ``readings``, ``estimate``).
+
+        Examples
+        --------
+        >>> import matplotlib.pyplot as plt
+        >>> from pilsencube.widgets import CubeExplorer
+        >>> explorer = CubeExplorer(model="thesis")
+        >>> explorer.controls["altitude_km"].value = 1000.0  # the callback recomputes and redraws
+        >>> explorer.compute()  # the same, without the drawing
+        >>> float(explorer.scene.altitude_km), explorer.readings.tps_C.shape
+        (1000.0, (6,))
+        >>> plt.close(explorer.figure)
+        """
         v = self.values()
-        self.scene, self.rotation = body_scene(v["sun_az_deg"], v["sun_el_deg"], v["yaw_deg"], v["pitch_deg"], v["roll_deg"],
-                                               v["altitude_km"])
+        self.scene, self.rotation = body_scene(v["sun_az_deg"], v["sun_el_deg"], v["yaw_deg"], v["pitch_deg"],
+                                               v["roll_deg"], v["altitude_km"])
         electronics = THESIS_ELECTRONICS if v["electronics"] else None
         self.readings = simulate(self.scene, model=v["model"], noise=electronics, rng=self.rng if electronics else None)
-        self.estimate = estimate_attitude(self.readings, method=v["method"], model=v["model"], altitude_km=v["altitude_km"])
+        self.estimate = estimate_attitude(self.readings, method=v["method"], model=v["model"],
+                                          altitude_km=v["altitude_km"])
 
     def update(self):
+        """Recompute from the controls and redraw (what a control's change triggers).
+
+        Returns
+        -------
+        None
+            :meth:`compute`, then :meth:`draw`.
+
+        Examples
+        --------
+        >>> import matplotlib.pyplot as plt
+        >>> from pilsencube.widgets import CubeExplorer
+        >>> explorer = CubeExplorer(model="thesis")
+        >>> explorer.update()
+        >>> "estimator: vector" in explorer.code_text.get_text()
+        True
+        >>> plt.close(explorer.figure)
+        """
         self.compute()
         self.draw()
 
@@ -127,7 +239,8 @@ class CubeExplorer:
         self.ax_codes = fig.add_subplot(top[1])
         self.ax_codes.axis("off")
         self.bars = []
-        for ax, (label, color) in zip(self.ax_bars, (("EPD (µA)", "tab:purple"), ("BPW (mA)", "tab:green"), ("TPS (°C)", "tab:red"))):
+        for ax, (label, color) in zip(self.ax_bars, (("EPD (µA)", "tab:purple"), ("BPW (mA)", "tab:green"),
+                                                     ("TPS (°C)", "tab:red"))):
             self.bars.append(ax.bar(np.arange(1, 7), np.zeros(6), color=color))
             ax.set_ylabel(label)
             ax.set_xticks(range(1, 7))
@@ -136,6 +249,27 @@ class CubeExplorer:
                                             transform=self.ax_codes.transAxes)
 
     def draw(self):
+        """Redraw the figure and the summary table from the current ``scene``, ``readings``, ``estimate``.
+
+        The faces are coloured by what lights them (the Sun, albedo, the Earth's infrared), the Sun and
+        nadir drawn as arrows with the Earth's edge, the bars set to the 18 readings (EPD in uA, BPW in
+        mA, TPS in deg C), the code table rewritten; then shown in the widget's output (nothing outside
+        a notebook).
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> import matplotlib.pyplot as plt
+        >>> from pilsencube.widgets import CubeExplorer
+        >>> explorer = CubeExplorer(model="thesis")
+        >>> explorer.draw()
+        >>> [ax.get_ylabel() for ax in explorer.ax_bars]
+        ['EPD (µA)', 'BPW (mA)', 'TPS (°C)']
+        >>> plt.close(explorer.figure)
+        """
         r, s = self.readings, self.scene
         brightest = max(r.bpw_A.max(), 1e-12)
         sun_faces = np.clip(s.sun @ FACE_NORMALS.T, 0, None) * (~s.eclipsed)
@@ -160,7 +294,29 @@ class CubeExplorer:
         self._show()
 
     def codes(self):
-        """The thesis's five code matrices for the current readings (whatever the estimator)."""
+        """The thesis's five code matrices for the current readings (whatever the estimator).
+
+        Returns
+        -------
+        dict
+            Name (``EPDsun``, ``EPDalbedo``, ``BPWsun``, ``BPWalbedo``, ``TPSalbedo``) -> six 5-bit codes,
+            faces 1-6 (0-19; 31: not used), the estimate's own where it has them, else the thesis
+            quantisers' at the explorer's model and altitude.
+
+        References
+        ----------
+        Karel 2013, sec. 5.3.4 (the 5-deg quantisation into 20 states, the unique vector's codes).
+
+        Examples
+        --------
+        >>> import matplotlib.pyplot as plt
+        >>> from pilsencube.widgets import CubeExplorer
+        >>> explorer = CubeExplorer(model="thesis")
+        >>> codes = explorer.codes()
+        >>> sorted(codes), len(codes["EPDsun"])
+        (['BPWalbedo', 'BPWsun', 'EPDalbedo', 'EPDsun', 'TPSalbedo'], 6)
+        >>> plt.close(explorer.figure)
+        """
         if self.estimate.codes:
             return self.estimate.codes
         v = self.values()
@@ -185,12 +341,16 @@ class CubeExplorer:
     def _summary_html(self):
         e, s = self.estimate, self.scene
         rows = []
+
+        def fmt(x):
+            return "—" if not np.isfinite(x) else f"{float(x):.1f}°"
+
         for body, true_vec, az, el, est_vec in (("Sun", s.sun, e.sun_az, e.sun_el, e.sun_vector),
                                                 ("Earth", s.nadir, e.earth_az, e.earth_el, e.earth_vector)):
             taz, tel = vector_to_azel(true_vec)
             err = angle_between_deg(est_vec, true_vec)
-            fmt = (lambda x: "—" if not np.isfinite(x) else f"{float(x):.1f}°")
-            rows.append(f"<tr><td>{body}</td><td>{fmt(taz)}, {fmt(tel)}</td><td>{fmt(az)}, {fmt(el)}</td><td>{fmt(err)}</td></tr>")
+            rows.append(f"<tr><td>{body}</td><td>{fmt(taz)}, {fmt(tel)}</td><td>{fmt(az)}, {fmt(el)}</td>"
+                        f"<td>{fmt(err)}</td></tr>")
         eclipse = " (Sun in eclipse)" if bool(s.eclipsed) else ""
         return ("<table><tr><th></th><th>true az, el</th><th>estimated az, el</th><th>error</th></tr>"
                 + "".join(rows) + f"</table>{eclipse}")
@@ -221,8 +381,9 @@ def explorer_experiment(explorer, **values):
     Parameters
     ----------
     explorer : CubeExplorer
+        The explorer to drive (its controls are changed).
     **values
-        Control name -> value (see ``CubeExplorer.controls``).
+        Control name -> value (see ``CubeExplorer.controls``; sliders in deg and km).
 
     Returns
     -------
@@ -230,6 +391,21 @@ def explorer_experiment(explorer, **values):
         ``"Sun [az, el]"`` and ``"yaw, pitch, roll"`` (deg, as text), ``"model / estimator"``, and the
         angular errors ``"Sun error (°)"``, ``"Earth error (°)"`` (deg, rounded to 0.1, or
         ``"undetermined"``).
+
+    Raises
+    ------
+    ValueError
+        For a control name that is not one of ``explorer.controls``.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from pilsencube.widgets import CubeExplorer, explorer_experiment
+    >>> explorer = CubeExplorer(model="thesis", sun_el_deg=0.0, yaw_deg=0.0, pitch_deg=0.0, roll_deg=0.0)
+    >>> row = explorer_experiment(explorer, sun_az_deg=0.0)  # the Sun in front of face 1
+    >>> row["Sun [az, el]"], row["Sun error (°)"], row["Earth error (°)"]
+    ('[0, 0]', 0.0, 0.0)
+    >>> plt.close(explorer.figure)
     """
     unknown = set(values) - set(explorer.controls)
     if unknown:
@@ -267,6 +443,15 @@ def explorer_latency_ms(changes=40, **values):
         ``"change_ms"``: time of each control change (recompute and redraw), ms; ``"compute_ms"``:
         time of the recomputation alone (scene, readings, estimate) at the same setting, ms. Arrays
         of length ``changes``.
+
+    Examples
+    --------
+    One change (a redraw of the figure takes most of it; the times depend on the machine):
+
+    >>> from pilsencube.widgets import explorer_latency_ms
+    >>> times = explorer_latency_ms(changes=1, model="thesis")
+    >>> times["change_ms"].shape, bool(times["compute_ms"][0] < times["change_ms"][0])
+    ((1,), True)
     """
     import time
 

@@ -454,3 +454,93 @@ def test_no_blank_under_the_sliders(page):
             }""", i)
             assert gap[0] < 80 and gap[1] < 40, (width, i, gap)
     page.set_viewport_size({"width": 1280, "height": 1000})
+
+
+# ------------------------------------------------------------------ bad controls (issue 22, weak item)
+BAD_CONTROLS = [  # (values given to set, the error's name, words its message must hold)
+    ("{sun_az_deg: NaN}", "RangeError", ["sun_az_deg", "finite", "NaN"]),
+    ("{sun_el_deg: 500}", "RangeError", ["sun_el_deg", "[-90, 90]", "500"]),
+    ("{altitude_km: 199.9}", "RangeError", ["altitude_km", "[200, 2000]"]),
+    ("{yaw_deg: -Infinity}", "RangeError", ["yaw_deg", "finite"]),
+    ("{roll_deg: 'abc'}", "TypeError", ["roll_deg", "number", "abc"]),
+    ("{pitch_deg: '30'}", "TypeError", ["pitch_deg", "number"]),
+    ("{sun_az_deg: null}", "TypeError", ["sun_az_deg", "number"]),
+    ("{model: 'published'}", "RangeError", ["model", "published"]),
+    ("{method: 3}", "RangeError", ["method", "3"]),
+    ("{speed: 1}", "TypeError", ["unknown control speed"]),
+    ("{yaw_deg: 10, sun_el_deg: 500}", "RangeError", ["sun_el_deg"]),  # nothing applied, not even yaw
+    ("null", "TypeError", ["set takes an object of controls"]),
+]
+
+
+@pytest.mark.parametrize("values, name, words", BAD_CONTROLS)
+def test_set_refuses_bad_values_by_name(page, values, name, words):
+    """``set`` refuses a bad control with an error naming it (it drew NaN for ``{sun_az_deg: NaN}`` and
+    clamped 500 deg to 90 without a word); nothing is applied and the page still shows the state before."""
+    got = page.evaluate("""() => {
+      const api = document.querySelectorAll('[data-pilsencube-explorer]')[0].explorer;
+      api.set({sun_az_deg: 30, sun_el_deg: 20, yaw_deg: 20, pitch_deg: -30, roll_deg: 10, altitude_km: 600});
+      const before = api.state();
+      let error = null;
+      try { api.set(VALUES); } catch (e) { error = [e.name, e.message]; }
+      const after = api.state();
+      return {error, same: JSON.stringify(before) === JSON.stringify(after)};
+    }""".replace("VALUES", values))
+    assert got["error"] is not None, f"set({values}) was accepted"
+    assert got["error"][0] == name and all(w in got["error"][1] for w in words), got["error"]
+    assert got["same"], f"set({values}) changed the state before refusing"
+
+
+def test_set_takes_the_ends_of_every_slider(page):
+    """The ends of each slider are values (refused values are those beyond them); evaluateMany checks too."""
+    state = page.evaluate("document.querySelectorAll('[data-pilsencube-explorer]')[0].explorer.set("
+                          "{sun_az_deg: 360, sun_el_deg: -90, yaw_deg: 180, pitch_deg: 90, roll_deg: -180,"
+                          " altitude_km: 2000})")
+    assert state["settings"]["sun_el_deg"] == -90 and state["settings"]["altitude_km"] == 2000
+    assert all(v is not None for v in state["sun_body"] + state["nadir_body"])
+    error = page.evaluate("""() => { try {
+        document.querySelectorAll('[data-pilsencube-explorer]')[0].explorer.evaluateMany([{sun_el_deg: 90.5}]);
+      } catch (e) { return [e.name, e.message]; } return null; }""")
+    assert error and error[0] == "RangeError" and "sun_el_deg" in error[1]
+
+
+def test_a_long_drag_keeps_the_yaw_in_range(page):
+    """Dragging far to the left wraps the yaw within [-180, 180] (the modulo of a negative sum left it
+    below -180, clamped before, refused now)."""
+    page.set_viewport_size({"width": 1280, "height": 1000})
+    page.evaluate("document.querySelectorAll('[data-pilsencube-explorer]')[0].explorer.set({yaw_deg: -170})")
+    svg = page.locator("[data-pilsencube-explorer]").first.locator("svg").first
+    svg.scroll_into_view_if_needed()
+    box = svg.bounding_box()
+    x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+    page.mouse.move(x, y)
+    page.mouse.down()
+    page.mouse.move(x - 700, y, steps=4)  # 0.8 deg a pixel: -560 deg
+    page.mouse.up()
+    state = page.evaluate("document.querySelectorAll('[data-pilsencube-explorer]')[0].explorer.state()")
+    yaw = state["settings"]["yaw_deg"]
+    assert -180 <= yaw <= 180 and yaw == pytest.approx(((-170 - 560 + 180) % 360) - 180, abs=1), yaw
+
+
+@pytest.mark.parametrize("kwargs, error, words", [
+    ({"sun_az_deg": "abc"}, TypeError, ["sun_az_deg", "number", "'abc'"]),
+    ({"sun_az_deg": "30"}, TypeError, ["sun_az_deg", "number"]),
+    ({"yaw_deg": True}, TypeError, ["yaw_deg", "number"]),
+    ({"roll_deg": None}, TypeError, ["roll_deg", "number"]),
+    ({"sun_el_deg": 500}, ValueError, ["sun_el_deg", "[-90, 90]", "500"]),
+    ({"sun_az_deg": float("nan")}, ValueError, ["sun_az_deg", "finite", "nan"]),
+    ({"pitch_deg": float("inf")}, ValueError, ["pitch_deg", "finite"]),
+    ({"models": "thesis"}, ValueError, ["models"]),
+    ({"models": ()}, ValueError, ["models"]),
+    ({"models": 3}, ValueError, ["models"]),
+    ({"method": "ml"}, ValueError, ["method", "'ml'"]),
+])
+def test_explorer_html_names_the_bad_argument(kwargs, error, words):
+    with pytest.raises(error) as info:
+        explorer_html(**kwargs)
+    assert all(w in str(info.value) for w in words), str(info.value)
+
+
+def test_explorer_html_takes_numpy_numbers_and_the_ends():
+    html = explorer_html(sun_az_deg=np.float64(360.0), altitude_km=np.int64(200), models=["thesis"])
+    assert '"sun_az_deg": 360.0' in html and '"altitude_km": 200.0' in html

@@ -10,7 +10,10 @@ body into reference.
 Test contract: the root element carries ``data-pilsencube-explorer``; ``element.explorer.set({...})`` takes
 ``sun_az_deg``, ``sun_el_deg``, ``yaw_deg``, ``pitch_deg``, ``roll_deg``, ``altitude_km``, ``model``,
 ``method`` and ``element.explorer.state()`` returns the body vectors, the 18 readings, the codes, the unique
-vectors, the estimate and the eclipse (NaN as null).
+vectors, the estimate and the eclipse (NaN as null). A bad control is refused, never clamped, with an error
+naming it: ``set`` throws a TypeError (not a number: a string, null) or a RangeError (NaN, infinite, beyond
+the slider's ends, an unknown model or method) and applies none of the values; :func:`explorer_html` raises
+TypeError or ValueError.
 """
 import html
 import itertools
@@ -64,7 +67,9 @@ def explorer_html(compact=False, models=None, **initial_values):
         The forward models the reader can choose between (default: both; compact: the initial one).
     **initial_values
         Initial controls: ``sun_az_deg``, ``sun_el_deg``, ``yaw_deg``, ``pitch_deg``, ``roll_deg`` (deg),
-        ``altitude_km``, ``model`` ("thesis" / "physical"), ``method`` ("thesis" / "vector").
+        ``altitude_km``, ``model`` ("thesis" / "physical"), ``method`` ("thesis" / "vector"). Numbers
+        within the sliders' ranges (:data:`pilsencube.geometry.EXPLORER_SLIDERS`): a string, a bool or
+        NaN raises TypeError / ValueError naming the control, a value beyond a slider's end ValueError.
 
     Returns
     -------
@@ -99,14 +104,25 @@ def explorer_html(compact=False, models=None, **initial_values):
     for name in SLIDERS:
         if name in initial_values:
             lo, hi = SLIDERS[name][:2]
-            value = float(initial_values[name])
-            if not lo <= value <= hi:
-                raise ValueError(f"{name} must be within [{lo:g}, {hi:g}], got {value!r}")
-            initial_values[name] = value
+            value = initial_values[name]
+            try:  # a number: not a string (not even "30"), not a bool
+                if isinstance(value, (str, bytes, bool)) or getattr(getattr(value, "dtype", None), "kind", "") == "b":
+                    raise TypeError
+                number = float(value)
+            except (TypeError, ValueError):
+                raise TypeError(f"{name} must be a number, got {value!r}") from None
+            if not lo <= number <= hi:  # NaN and infinities too; refused, never clamped
+                raise ValueError(f"{name} must be a finite number within [{lo:g}, {hi:g}], got {value!r}")
+            initial_values[name] = number
     if initial_values.get("method", "vector") not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {initial_values['method']!r}")
     if models is None:
         models = (initial_values.get("model", "thesis"),) if compact else MODELS
+    else:
+        names = _names(models)
+        if not names or not all(isinstance(m, str) and m in MODELS for m in names):
+            raise ValueError(f"models must be a non-empty sequence of some of {MODELS}, got {models!r}")
+        models = names
     models = tuple(m for m in MODELS if m in set(models))
     if not models or initial_values.get("model", models[-1]) not in models:
         raise ValueError(f"model must be one of {models or MODELS}, got {initial_values.get('model')!r}")
@@ -126,6 +142,16 @@ const root = document.getElementById({json.dumps(uid)});
 mount(root, root.querySelector("script.pc-data").textContent, {init}, {options});
 </script>
 </div>"""
+
+
+def _names(value):
+    """``value`` as a tuple, or None if it is a string or not iterable."""
+    if isinstance(value, str):
+        return None
+    try:
+        return tuple(value)
+    except TypeError:
+        return None
 
 
 def explorer_page(*explorers, title="PilsenCUBE explorer"):

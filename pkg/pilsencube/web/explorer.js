@@ -428,6 +428,36 @@ function faceCorners(n) {
   return [[1, 1], [-1, 1], [-1, -1], [1, -1]].map(([p, q]) => [0, 1, 2].map((i) => c[i] + p * a[i] + q * b[i]));
 }
 
+const show = (v) => { try { return JSON.stringify(v) ?? String(v); } catch { return String(v); } };
+// The controls a caller gives (mount's initial values, set, evaluateMany), checked before any is applied:
+// each slider's value a finite number within the slider's range (a number, not a string: the sliders' own
+// events pass valueAsNumber), the model one of the data's, the method "thesis" or "vector". A bad value
+// is refused with the control's name (TypeError for the wrong type, RangeError for NaN, infinity or a
+// value outside the range), never clamped: a slider's ends are the only values it can show.
+function checkedControls(d, models, values, caller) {
+  if (values === null || typeof values !== "object" || Array.isArray(values)) {
+    throw new TypeError(`${caller} takes an object of controls (${[...CONTROLS, "model", "method"].join(", ")}), got ${show(values)}`);
+  }
+  const out = {};
+  for (const [k, v] of Object.entries(values)) {
+    if (CONTROLS.includes(k)) {
+      const [lo, hi] = d.sliders[k];
+      if (typeof v !== "number") throw new TypeError(`${k} must be a number, got ${typeof v} ${show(v)}`);
+      if (!Number.isFinite(v) || v < lo || v > hi) throw new RangeError(`${k} must be a finite number within [${lo}, ${hi}], got ${v}`);
+      out[k] = v;
+    } else if (k === "model") {
+      if (!models.includes(v)) throw new RangeError(`model must be one of ${models.join(", ")}, got ${show(v)}`);
+      out.model = v;
+    } else if (k === "method") {
+      if (!["thesis", "vector"].includes(v)) throw new RangeError(`method must be thesis or vector, got ${show(v)}`);
+      out.method = v;
+    } else {
+      throw new TypeError(`unknown control ${k}; expected some of ${[...CONTROLS, "model", "method"].join(", ")}`);
+    }
+  }
+  return out;
+}
+
 export function mount(root, dataText, initial = {}, options = {}) {
   const d = prepare(dataText), compact = !!options.compact;
   const models = Object.keys(d.models);
@@ -435,7 +465,7 @@ export function mount(root, dataText, initial = {}, options = {}) {
   for (const name of CONTROLS) settings[name] = d.sliders[name][3];
   settings.model = models.includes("physical") ? "physical" : models[0];
   settings.method = "vector";
-  Object.assign(settings, initial);
+  Object.assign(settings, checkedControls(d, models, initial, "mount"));
   root.classList.add("pc-explorer");
   if (compact) root.classList.add("pc-compact");
   const host = el("div", { class: "pc-grid" }, root);
@@ -585,23 +615,18 @@ export function mount(root, dataText, initial = {}, options = {}) {
     timing.compute_ms = t1 - t0; timing.draw_ms = performance.now() - t1;
   }
   function set(values) {
-    for (const [k, v] of Object.entries(values)) {
-      if (CONTROLS.includes(k)) { const [lo, hi] = d.sliders[k]; settings[k] = clamp(Number(v), lo, hi); }
-      else if (k === "model") { if (!models.includes(v)) throw new Error(`model must be one of ${models}`); settings.model = v; }
-      else if (k === "method") { if (!["thesis", "vector"].includes(v)) throw new Error("method must be thesis or vector"); settings.method = v; }
-      else throw new Error(`unknown control ${k}`);
-    }
+    Object.assign(settings, checkedControls(d, models, values, "set"));  // all checked before any is applied
     update();
     return api.state();
   }
-  for (const name of CONTROLS) inputs[name].addEventListener("input", () => set({ [name]: inputs[name].value }));
+  for (const name of CONTROLS) inputs[name].addEventListener("input", () => set({ [name]: inputs[name].valueAsNumber }));
   inputs.model.addEventListener("change", () => set({ model: inputs.model.value }));
   inputs.method.addEventListener("change", () => set({ method: inputs.method.value }));
   let drag = null;
   svg.addEventListener("pointerdown", (e) => { drag = [e.clientX, e.clientY, settings.yaw_deg, settings.pitch_deg]; svg.setPointerCapture?.(e.pointerId); e.preventDefault(); });
   svg.addEventListener("pointermove", (e) => {
     if (!drag) return;
-    const yaw = ((drag[2] + (e.clientX - drag[0]) * 0.8 + 540) % 360) - 180;
+    const yaw = ((((drag[2] + (e.clientX - drag[0]) * 0.8 + 180) % 360) + 360) % 360) - 180;  // any drag: [-180, 180)
     set({ yaw_deg: Math.round(yaw), pitch_deg: Math.round(clamp(drag[3] - (e.clientY - drag[1]) * 0.8, -90, 90)) });
   });
   const end = () => { drag = null; };
@@ -609,7 +634,10 @@ export function mount(root, dataText, initial = {}, options = {}) {
   const api = {
     set, state: () => jsonable(current, settings), timing: () => ({ ...timing }),
     // for tests and benchmarks: evaluate many settings without drawing
-    evaluateMany: (list) => list.map((s) => jsonable(evaluate(d, { ...settings, ...s }), { ...settings, ...s })),
+    evaluateMany: (list) => list.map((s) => {
+      const one = { ...settings, ...checkedControls(d, models, s, "evaluateMany") };
+      return jsonable(evaluate(d, one), one);
+    }),
   };
   root.explorer = api;
   update();

@@ -79,10 +79,12 @@ def explorer_html(compact=False, models=None, **initial_values):
 
     Raises
     ------
+    TypeError
+        For a slider value that is not a number (a string, even "30", a bool, None), naming the control.
     ValueError
-        For an unknown control, a slider value outside its range (:data:`pilsencube.geometry.EXPLORER_SLIDERS`),
-        an unknown ``method``, ``models`` naming none of the known models, or a ``model`` that is not among
-        ``models``.
+        For an unknown control, a slider value that is not finite or outside its range
+        (:data:`pilsencube.geometry.EXPLORER_SLIDERS`), an unknown ``method``, ``models`` that is not a
+        non-empty sequence of model names, or a ``model`` that is not among ``models``.
 
     Examples
     --------

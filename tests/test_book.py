@@ -226,19 +226,6 @@ def test_page_renders_cleanly(server, browser, page_path):
     assert not problems, f"{page_path}:\n  " + "\n  ".join(problems)
 
 
-@pytest.mark.parametrize("page_path", PAGES)
-def test_code_fits_the_column(server, browser, page_path):
-    page = _open(browser, server, page_path, width=1280)
-    _goto(page, f"{server}/{page_path}")
-    wide = page.eval_on_selector_all("div.cell_input pre, .highlight pre", """els => els
-        .filter(e => e.offsetParent !== null && e.scrollWidth > e.clientWidth + 1)
-        .map(e => [e.scrollWidth, e.clientWidth,
-                   e.innerText.split('\\n').reduce((a, b) => a.length > b.length ? a : b)])""")
-    page.close()
-    assert not wide, f"{page_path}: code scrolls sideways at 1280 px:\n  " + "\n  ".join(
-        f"{scroll} > {client} px: {line.strip()[:100]}" for scroll, client, line in wide)
-
-
 # Every table of the article: its own width, the width of the box it scrolls in (the innermost one that
 # clips or scrolls), that box's overflow, whether a hint line stands above the box, and any "nan" cell.
 TABLES_JS = """() => {
@@ -261,42 +248,44 @@ TABLES_JS = """() => {
 
 
 @pytest.mark.parametrize("page_path", PAGES)
-def test_tables_fit_the_column_at_desktop_width(server, browser, page_path):
+def test_code_and_tables_fit_the_column(server, browser, page_path):
     page = _open(browser, server, page_path, width=1280)
     _goto(page, f"{server}/{page_path}")
+    wide = page.eval_on_selector_all("div.cell_input pre, .highlight pre", """els => els
+        .filter(e => e.offsetParent !== null && e.scrollWidth > e.clientWidth + 1)
+        .map(e => [e.scrollWidth, e.clientWidth,
+                   e.innerText.split('\\n').reduce((a, b) => a.length > b.length ? a : b)])""")
     tables = page.evaluate(TABLES_JS)
     page.close()
-    wide = [t for t in tables if t["scrollWidth"] > t["clientWidth"] + 1 or t["tableRight"] > t["columnRight"] + 1]
-    assert not wide, f"{page_path}: tables wider than the column at 1280 px: " + "; ".join(
-        f"{t['head']!r} ({t['scrollWidth']} > {t['clientWidth']} px)" for t in wide)
+    assert not wide, f"{page_path}: code scrolls sideways at 1280 px:\n  " + "\n  ".join(
+        f"{scroll} > {client} px: {line.strip()[:100]}" for scroll, client, line in wide)
+    wide_tables = [t for t in tables if t["scrollWidth"] > t["clientWidth"] + 1
+                   or t["tableRight"] > t["columnRight"] + 1]
+    assert not wide_tables, f"{page_path}: tables wider than the column at 1280 px: " + "; ".join(
+        f"{t['head']!r} ({t['scrollWidth']} > {t['clientWidth']} px)" for t in wide_tables)
     nan = [(t["head"], t["nan"]) for t in tables if t["nan"]]
     assert not nan, f"{page_path}: 'nan' in a rendered table (say undetermined, or —): {nan}"
 
 
 @pytest.mark.parametrize("page_path", PAGES)
-def test_wide_tables_scroll_with_a_cue_on_phones(server, browser, page_path):
+def test_phone_width_has_no_sideways_scroll(server, browser, page_path):
+    # The page is no wider than the phone; a table wider than its column scrolls in its box, with a line
+    # above it saying so (reading.js).
     page = _open(browser, server, page_path, width=390)
     _goto(page, f"{server}/{page_path}")
     page.wait_for_function("() => document.readyState === 'complete'")
-    tables = page.evaluate(TABLES_JS)
-    page.close()
-    for t in tables:
-        if t["scrollWidth"] > t["clientWidth"] + 1:
-            assert t["overflow"] in ("auto", "scroll"), f"{page_path}: {t['head']!r} is clipped, not scrolled"
-            assert t["hint"], f"{page_path}: {t['head']!r} scrolls sideways with no line saying so"
-
-
-@pytest.mark.parametrize("page_path", PAGES)
-def test_phone_width_has_no_sideways_scroll(server, browser, page_path):
-    page = _open(browser, server, page_path, width=390)
-    _goto(page, f"{server}/{page_path}")
     width = page.evaluate("document.documentElement.scrollWidth")
     culprits = [] if width <= 391 else page.evaluate("""() => [...document.querySelectorAll('body *')]
         .filter(e => e.getBoundingClientRect().right > 391 && e.offsetParent !== null)
         .filter(e => ![...e.children].some(c => c.getBoundingClientRect().right > 391))
         .slice(0, 5).map(e => e.tagName.toLowerCase() + '.' + [...e.classList].join('.'))""")
+    tables = page.evaluate(TABLES_JS)
     page.close()
     assert width <= 391, f"{page_path}: {width} px wide at 390 px; widest: {culprits}"
+    for t in tables:
+        if t["scrollWidth"] > t["clientWidth"] + 1:
+            assert t["overflow"] in ("auto", "scroll"), f"{page_path}: {t['head']!r} is clipped, not scrolled"
+            assert t["hint"], f"{page_path}: {t['head']!r} scrolls sideways with no line saying so"
 
 
 def test_chapters_have_figures(server, browser):

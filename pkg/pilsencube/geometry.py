@@ -36,7 +36,7 @@ def as_float_array(value, name):
     Returns
     -------
     ndarray of float
-        ``value`` as float64, the shape of ``value`` (integers and booleans converted; a float array is
+        ``value`` as float64, the shape of ``value`` (integers and booleans converted; a float64 array is
         returned without a copy).
 
     Raises

@@ -450,9 +450,10 @@ class TLEOrbit:
 
     Examples
     --------
+    >>> import math
     >>> from pilsencube.orbit import EXAMPLE_TLE, TLEOrbit
     >>> orbit = TLEOrbit(*EXAMPLE_TLE)
-    >>> str(orbit.epoch)[:19], f"{orbit.satrec.no_kozai * 1440 / (2 * 3.14159265):.3f} rev/day"
+    >>> str(orbit.epoch)[:19], f"{orbit.satrec.no_kozai * 1440 / (2 * math.pi):.3f} rev/day"  # rad/min -> rev/day
     ('2026-06-21T12:00:00', '14.893 rev/day')
     """
 
@@ -823,7 +824,7 @@ def ground_track(orbit, t):
     >>> from pilsencube.orbit import example_orbit, ground_track, time_range
     >>> orbit = example_orbit()
     >>> lat, lon = ground_track(orbit, time_range(orbit.epoch, 60.0, 20.0))
-    >>> np.round(lat, 1).tolist(), np.round(lon, 1).tolist()  # northbound over the South Atlantic
+    >>> np.round(lat, 1).tolist(), np.round(lon, 1).tolist()  # crossing the equator northbound, mid-Atlantic
     ([-0.1, 1.1, 2.3], [-22.2, -22.4, -22.7])
     """
     from skyfield.api import wgs84  # noqa: PLC0415 (third-party, see _timescale)
@@ -1858,8 +1859,8 @@ def attitude_covariance_rad2(sun_ref, nadir_ref, sun_sigma_deg, nadir_sigma_deg)
 
     Examples
     --------
-    The Sun along +X known to 0.1 deg, nadir along -Z to 1 deg: the rotation about the Sun's axis is
-    only as good as nadir, the other two axes as good as the Sun (and nadir):
+    The Sun along +X known to 0.1 deg, nadir along -Z to 1 deg: the rotation about the Sun's axis (X) is
+    only as good as nadir; about Z only the Sun sees it; about Y both do:
 
     >>> import numpy as np
     >>> from pilsencube.orbit import attitude_covariance_rad2

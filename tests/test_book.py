@@ -280,8 +280,14 @@ def test_phone_width_has_no_sideways_scroll(server, browser, page_path):
         .filter(e => ![...e.children].some(c => c.getBoundingClientRect().right > 391))
         .slice(0, 5).map(e => e.tagName.toLowerCase() + '.' + [...e.classList].join('.'))""")
     tables = page.evaluate(TABLES_JS)
+    # A figure keeps 520 px (labels ~8 px, not the ~5 px of a figure squeezed into the 358-px column).
+    squeezed = page.eval_on_selector_all("article figure img", """els => els
+        .filter(e => e.naturalWidth > 0 && e.offsetParent !== null)
+        .filter(e => e.clientWidth < Math.min(520, e.naturalWidth) - 1)
+        .map(e => [(e.getAttribute('src') || '').slice(-20), e.clientWidth, e.naturalWidth])""")
     page.close()
     assert width <= 391, f"{page_path}: {width} px wide at 390 px; widest: {culprits}"
+    assert not squeezed, f"{page_path}: figures squeezed on a phone (shown, natural px): {squeezed}"
     for t in tables:
         if t["scrollWidth"] > t["clientWidth"] + 1:
             assert t["overflow"] in ("auto", "scroll"), f"{page_path}: {t['head']!r} is clipped, not scrolled"

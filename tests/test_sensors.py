@@ -143,11 +143,11 @@ def test_faults(scenes, with_noise):
     broken = broken.with_faults({"bpw4": "stuck_random", "epd5": "random"})
     read = pc.simulate(scenes, noise=electronics, rng=rng, sensors=broken)
     from pilsencube.scene import fault_levels
-    zero, full = fault_levels(broken, electronics)
+    zero, low, full = fault_levels(broken, electronics)
     assert np.all(read.epd_A[:, 0] == zero[0]) and np.all(read.bpw_A[:, 1] == pytest.approx(full[7]))
     assert np.all(read.tps_C[:, 2] == pytest.approx(healthy.tps_C[0, 2], abs=1e-6))
     held = read.bpw_A[:, 3]
-    assert np.all(held == held[0]) and zero[9] <= held[0] <= full[9]
+    assert np.all(held == held[0]) and low[9] <= held[0] <= full[9]
     assert np.std(read.epd_A[:, 4]) > 0.1 * full[4] and np.all(read.epd_A[:, 4] <= full[4])
     assert np.array_equal(read.bpw_A[:, 2], healthy.bpw_A[:, 2])  # healthy channels untouched
     if not with_noise:

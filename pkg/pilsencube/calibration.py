@@ -51,6 +51,8 @@ HARDWARE_STEPS = {"scale": 1e-4, "offset": 1e-12, "tilt1": 1e-3, "tilt2": 1e-3}
 OFFSET_STEP_RATIO = 1e6
 #: An iteration that lowers the total cost by less than this fraction ends the fit (once no sample is left out).
 CONVERGED = 1e-3
+#: ... or once the hardware's Gauss-Newton step is below this fraction of each parameter's 1-sigma.
+STEP_IN_SIGMA = 0.2
 #: Weight of the constraint that holds the normals' mean rotation at zero, relative to the largest
 #: diagonal element of the hardware block.
 GAUGE_WEIGHT = 1e6
@@ -139,6 +141,17 @@ def _hardware_columns(sensors, tolerances):
     return columns
 
 
+def _passes(columns):
+    """The columns grouped so that every channel appears at most once in a group (one forward call each):
+    the k-th parameter of every channel together."""
+    slot, groups = {}, {}
+    for col, (_, c) in enumerate(columns):
+        k = slot.get(c, 0)
+        slot[c] = k + 1
+        groups.setdefault(k, []).append(col)
+    return [np.array(groups[k]) for k in sorted(groups)]
+
+
 def _prior_sigma(columns, tolerances, sensors):
     f = sensors.n_faces
     out = []
@@ -179,7 +192,7 @@ def _apply(sensors, columns, values):
     return sensors.moved(normal_tilt_rad=tilt, scale=scale, offset=offset)
 
 
-def calibrate(readings, electronics=None, tolerances=None, altitude_km=600.0, sensors=None, iterations=15,
+def calibrate(readings, electronics=None, tolerances=None, altitude_km=600.0, sensors=None, iterations=8,
               start=None, model="physical"):
     """Every channel's scale, offset and normal, jointly with each sample's scene, from a batch of readings.
 
@@ -198,8 +211,10 @@ def calibrate(readings, electronics=None, tolerances=None, altitude_km=600.0, se
     sensors : pilsencube.sensors.SensorSet, optional
         The prior hardware (default PilsenCUBE as designed); its faults are ignored.
     iterations : int
-        Gauss-Newton iterations (each: one forward-model call for the readings, one batched call for
-        the scenes' Jacobian and one per kind of hardware parameter).
+        The most Gauss-Newton iterations (each: one batched forward-model call for the scenes' Jacobian,
+        one per parameter of a channel, two for the step). The fit ends earlier once the hardware's step
+        is below :data:`STEP_IN_SIGMA` of every parameter's uncertainty, or the cost falls by less than
+        :data:`CONVERGED`.
     start : pilsencube.Scene, optional
         Each sample's first guess; default the vector estimate (the Sun behind the Earth where the
         photodiodes see none), albedo 0.30 and 288 K.
@@ -259,29 +274,29 @@ def calibrate(readings, electronics=None, tolerances=None, altitude_km=600.0, se
 
     def cost_of(scenes_now, theta_now):
         current = _apply(prior, columns, theta_now)
-        r = (observed - likelihood.predicted_measured(scenes_now, model, electronics, sensors=current)) / sigma
-        per = np.sum(r**2, axis=-1)
-        return per, current
+        predicted = likelihood.predicted_measured(scenes_now, model, electronics, sensors=current)
+        per = np.sum(((observed - predicted) / sigma) ** 2, axis=-1)
+        return per, current, predicted
 
-    per_sample, current = cost_of(scenes, theta)
+    per_sample, current, base = cost_of(scenes, theta)
     schur = np.eye(p)
     used = np.ones(n, dtype=bool)
     done = 0
+    passes = _passes(columns)
     for done in range(1, int(iterations) + 1):
-        base = likelihood.predicted_measured(scenes, model, electronics, sensors=current)
         residual = (observed - base) / sigma
         used = per_sample < max(OUTLIER_CHI2_PER_CHANNEL * observed.shape[-1], OUTLIER_MEDIANS * np.median(per_sample))
         weight = 1.0 / sigma
         j_scene = _forward_jacobian(scenes, base, model, electronics, free, current) * weight[..., None]
-        # d readings / d parameters, every channel's parameter of one kind stepped at once (a channel's
-        # readings depend on its own parameters only), from the prior as the parameters are defined.
+        # d readings / d parameters, from the prior as the parameters are defined: in each pass one
+        # parameter of every channel is stepped at once (a channel's readings depend on its own only).
         j_hw = np.zeros((n, observed.shape[-1], p))
-        for kind in sorted({kind for kind, _ in columns}):
-            cols = np.array([col for col, (k, _) in enumerate(columns) if k == kind])
+        for cols in passes:
             chans = np.array([columns[col][1] for col in cols])
             step = np.zeros(p)
-            step[cols] = HARDWARE_STEPS[kind] * np.where(chans < 2 * faces, 1.0, OFFSET_STEP_RATIO if
-                                                        kind == "offset" else 1.0)
+            step[cols] = [HARDWARE_STEPS[columns[col][0]] * (OFFSET_STEP_RATIO if columns[col][0] == "offset"
+                                                             and columns[col][1] >= 2 * faces else 1.0)
+                          for col in cols]
             moved = likelihood.predicted_measured(scenes, model, electronics, sensors=_apply(prior, columns,
                                                                                              theta + step))
             j_hw[:, chans, cols] = (moved[:, chans] - base[:, chans]) / step[cols]
@@ -304,6 +319,9 @@ def calibrate(readings, electronics=None, tolerances=None, altitude_km=600.0, se
         penalty = GAUGE_WEIGHT * np.max(np.abs(np.diagonal(schur))) * gauge_projector
         rhs = g_h - np.einsum("nkp,nk->p", a_inv_b[used], g_s[used]) - penalty @ theta
         step_h = np.linalg.solve(schur + penalty, rhs)
+        # Converged once no hardware parameter would move by more than STEP_IN_SIGMA of its uncertainty.
+        spread_h = np.sqrt(np.abs(np.diagonal(np.linalg.inv(schur + penalty))))
+        settled = np.max(np.abs(step_h) / spread_h) < STEP_IN_SIGMA
         step_s = np.einsum("nij,nj->ni", a_inv, g_s - np.einsum("nkp,p->nk", b, step_h))
         total = np.sum(per_sample[used]) + np.sum((theta / prior_sigma) ** 2)
         for _ in range(4):
@@ -311,9 +329,10 @@ def calibrate(readings, electronics=None, tolerances=None, altitude_km=600.0, se
             # (a sample whose start was far off must not undo the step of all the others).
             moved_scenes = likelihood.moved(scenes, step_s, free)
             trial_theta = theta + step_h
-            trial_per, trial_current = cost_of(moved_scenes, trial_theta)
-            kept_per, _ = cost_of(scenes, trial_theta)
+            trial_per, trial_current, trial_base = cost_of(moved_scenes, trial_theta)
+            kept_per, _, kept_base = cost_of(scenes, trial_theta)
             stay = kept_per < trial_per
+            trial_base = np.where(stay[:, None], kept_base, trial_base)
             trial_scenes = Scene._trusted(**{
                 name: np.where(stay.reshape((n,) + (1,) * (getattr(scenes, name).ndim - 1)), getattr(scenes, name),
                                getattr(moved_scenes, name))
@@ -321,7 +340,8 @@ def calibrate(readings, electronics=None, tolerances=None, altitude_km=600.0, se
             trial_per = np.where(stay, kept_per, trial_per)
             trial_total = np.sum(trial_per[used]) + np.sum((trial_theta / prior_sigma) ** 2)
             if trial_total <= total:
-                scenes, theta, per_sample, current = trial_scenes, trial_theta, trial_per, trial_current
+                scenes, theta, per_sample, current, base = trial_scenes, trial_theta, trial_per, trial_current, \
+                    trial_base
                 damping = max(damping / 3, 1e-6)
                 break
             step_s, step_h = step_s / 2, step_h / 2
@@ -329,7 +349,7 @@ def calibrate(readings, electronics=None, tolerances=None, altitude_km=600.0, se
         else:
             trial_total = total
         history.append(float(trial_total))
-        if total - trial_total < CONVERGED * total and np.all(used):
+        if settled or total - trial_total < CONVERGED * total:
             break
     covariance = np.linalg.pinv(schur + GAUGE_WEIGHT * np.max(np.abs(np.diagonal(schur))) * gauge_projector)
     covariance = (np.eye(p) - gauge_projector) @ covariance @ (np.eye(p) - gauge_projector)

@@ -197,7 +197,7 @@ class Bound:
 
 
 def crlb(scene, model="physical", electronics=None, albedo=None, earth_temperature_K=None, sensors=None,
-         tolerances=None):
+         tolerances=None, without=None):
     """Cramér-Rao bound of the Sun's and the Earth's directions for every scene of a batch.
 
     The Fisher information of the 18 readings, J^T diag(1/sigma^2) J: J from the forward model by
@@ -225,6 +225,10 @@ def crlb(scene, model="physical", electronics=None, albedo=None, earth_temperatu
         the albedo. Marginalising them leaves the readings' consider covariance R + J_c P J_c^T
         (:func:`pilsencube.likelihood.consider_whitening`; Woodbury's identity), whose Fisher
         information J^T (R + J_c P J_c^T)^-1 J is inverted.
+    without : array_like, optional
+        Channels left out (a faulty one, as ``Estimate.faulty`` names them): channel indices (stacked
+        EPD 1-6, BPW 1-6, TPS 1-6), or a boolean mask broadcast to ``scene.shape + (18,)``. The bound of
+        the channels that remain.
 
     Returns
     -------
@@ -255,13 +259,20 @@ def crlb(scene, model="physical", electronics=None, albedo=None, earth_temperatu
         electronics = electronics_for(ideal)
     jac = likelihood.jacobian(scene, model, electronics, free, sensors=hardware)
     sigma = likelihood.stacked(electronics.reading_sigma(ideal))
-    if tolerances is not None:
-        if not isinstance(tolerances, Tolerances):
-            raise ValueError(f"tolerances must be None or a pilsencube.sensors.Tolerances, got "
-                             f"{type(tolerances).__name__}")
+    if tolerances is not None and not isinstance(tolerances, Tolerances):
+        raise ValueError(f"tolerances must be None or a pilsencube.sensors.Tolerances, got {type(tolerances).__name__}")
+    removed = None
+    if without is not None:
+        mask = np.asarray(without)
+        if mask.dtype != bool:
+            channels, mask = mask.astype(int).ravel(), np.zeros(sigma.shape[-1], dtype=bool)
+            mask[channels] = True
+        removed = np.broadcast_to(mask, sigma.shape)
+    if tolerances is not None or removed is not None:
+        tolerances = Tolerances.none() if tolerances is None else tolerances
         derivatives = likelihood.hardware_derivatives(scene, model, electronics, hardware, tolerances,
                                                       measured_units=False)
-        jac = likelihood.consider_whitening(sigma, derivatives, tolerances, hardware) @ jac
+        jac = likelihood.consider_whitening(sigma, derivatives, tolerances, hardware, removed) @ jac
         sigma = np.ones(sigma.shape)
     cov = likelihood.fisher_covariance(jac, sigma)
     # In eclipse the Sun is not seen: the Earth's bound comes from the information without the Sun.

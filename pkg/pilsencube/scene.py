@@ -213,8 +213,9 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True, sen
         circuit's dark reading); ``"stuck_max"`` full scale (with ``noise`` the ADC's top code; without,
         the Sun at normal incidence on that detector); ``"stuck_current"`` the reading of the
         batch's first scene (the batch read as a time series, C order); ``"stuck_random"`` one value
-        drawn uniformly between zero signal and full scale, held; ``"random"`` a new such value in every
-        scene (drawn in signal units: A, or V for a thermopile). The random kinds need ``rng``.
+        drawn uniformly over the channel's range (with ``noise`` the ADC's codes, without it zero signal to
+        full scale), held; ``"random"`` a new such value in every scene (drawn in signal units: A, or V
+        for a thermopile; :func:`fault_levels`). The random kinds need ``rng``.
     cube_temperature_K : array_like, optional
         The cube's temperature per scene (broadcast to ``scene.shape``), K: scales each channel by
         ``1 + tempco_per_K (T - 298.15 K)`` (:class:`pilsencube.sensors.SensorSet`). Default: 298.15 K.
@@ -267,27 +268,32 @@ def _check_sensor_model(model):
 
 
 def fault_levels(sensors, electronics=None):
-    """Each channel's reading of zero signal and of full scale, (3F,) each, in A / A / V (signal units).
+    """Each channel's reading of zero signal, of the bottom and of the top of its range, (3F,) each, in
+    A / A / V (signal units).
 
-    With ``electronics``: its noise-free readback of no signal (a dark photodiode converts its offset)
-    and of the ADC's full scale; without: zero, and the Sun at normal incidence on the detector (the
-    thermopile: its output for that Sun).
+    With ``electronics``: its noise-free readback of no signal (a dark photodiode converts its offset;
+    a thermopile's 0 V may lie outside the range its stage was sized for, and reads as the nearer end)
+    and of the ADC's zero and full scale; without: zero, zero, and the Sun at normal incidence on the
+    detector (the thermopile: its output for that Sun).
     """
     f = sensors.n_faces
     if electronics is not None:
         zero = electronics.mean_readback(np.zeros(f), np.zeros(f), np.zeros(f))
-        full = []
-        for key in ("epd", "bpw", "tps"):
-            channel = electronics.channel(key)
-            v_in = (electronics.adc.reference_V - channel.preamp.offset_V) / channel.preamp.gain
-            level = np.clip(v_in, *det.tps_output_range_V()) if key == "tps" else v_in / channel.load_ohm
-            full.append(np.full(f, level))
-        return np.concatenate(zero), np.concatenate(full)
+        ends = []
+        for adc_V in (0.0, electronics.adc.reference_V):
+            levels = []
+            for key in ("epd", "bpw", "tps"):
+                channel = electronics.channel(key)
+                v_in = (adc_V - channel.preamp.offset_V) / channel.preamp.gain
+                levels.append(np.full(f, np.clip(v_in, *det.tps_output_range_V()) if key == "tps"
+                                      else v_in / channel.load_ohm))
+            ends.append(np.concatenate(levels))
+        return np.concatenate(zero), ends[0], ends[1]
     face_on = _simulate_physical(Scene(sun=[1.0, 0.0, 0.0], nadir=[-1.0, 0.0, 0.0], albedo=0.0,
                                        earth_temperature_K=1.0))
     full = [np.full(f, float(face_on.epd_A[0])), np.full(f, float(face_on.bpw_A[0])),
             np.full(f, float(det.tps_output_for_temperature_V(face_on.tps_C[0])))]
-    return np.zeros(3 * f), np.concatenate(full)
+    return np.zeros(3 * f), np.zeros(3 * f), np.concatenate(full)
 
 
 def _faulted(readings, sensors, electronics, rng):
@@ -297,7 +303,7 @@ def _faulted(readings, sensors, electronics, rng):
     values = np.concatenate([getattr(readings, f) for f in READING_FIELDS], axis=-1)
     f = sensors.n_faces
     values[..., 2 * f:] = det.tps_output_for_temperature_V(values[..., 2 * f:])
-    zero, full = fault_levels(sensors, electronics)
+    zero, low, full = fault_levels(sensors, electronics)
     flat = values.reshape(-1, 3 * f)
     for c, kind in enumerate(sensors.faults):
         if not kind or flat.shape[0] == 0:
@@ -309,9 +315,9 @@ def _faulted(readings, sensors, electronics, rng):
         elif kind == "stuck_current":
             flat[:, c] = flat[0, c]
         elif kind == "stuck_random":
-            flat[:, c] = rng.uniform(zero[c], full[c])
+            flat[:, c] = rng.uniform(low[c], full[c])
         elif kind == "random":
-            flat[:, c] = rng.uniform(zero[c], full[c], size=flat.shape[0])
+            flat[:, c] = rng.uniform(low[c], full[c], size=flat.shape[0])
         else:  # pragma: no cover - SensorSet checks the kinds
             raise ValueError(f"unknown fault {kind!r}; the kinds are {FAULT_KINDS}")
     values = flat.reshape(values.shape)

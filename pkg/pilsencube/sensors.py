@@ -44,8 +44,8 @@ from .geometry import FACE_NORMALS, as_float_array, as_unit_vectors
 CHANNEL_KINDS = ("epd", "bpw", "tps")
 #: Fault kinds (Basilisk's coarse Sun sensor): ``"off"`` reads as no signal; ``"stuck_current"`` holds the
 #: reading of the batch's first scene (the batch read as a time series, in C order); ``"stuck_max"`` reads
-#: full scale; ``"stuck_random"`` reads one value drawn uniformly between zero signal and full scale and
-#: holds it; ``"random"`` reads a new such value in every scene. ``""``: healthy.
+#: full scale; ``"stuck_random"`` reads one value drawn uniformly over the channel's range and holds it;
+#: ``"random"`` a new such value in every scene (:func:`pilsencube.scene.fault_levels`). ``""``: healthy.
 FAULT_KINDS = ("off", "stuck_current", "stuck_max", "stuck_random", "random")
 #: The temperature the scale factors and the temperature coefficients refer to, K (the TPS's calibration).
 REFERENCE_TEMPERATURE_K = 298.15
@@ -438,7 +438,8 @@ def hardware_covariance(derivatives, tolerances, sensors):
         diagonal = diagonal + (np.where(photo, tolerances.dark_A, tolerances.tps_offset_V) * derivatives["offset"]) ** 2
     if "exponent" in derivatives:
         diagonal = diagonal + (tolerances.exponent * derivatives["exponent"]) ** 2
-    cov = np.asarray(diagonal)[..., :, None] * np.eye(n)
+    cov = np.asarray(diagonal)[..., None, None] * np.eye(n) if np.ndim(diagonal) == 0 else \
+        np.asarray(diagonal)[..., :, None] * np.eye(n)
     if "tilt" in derivatives and tolerances.alignment_deg > 0:
         tilt = derivatives["tilt"]  # (..., 2, 3F)
         same_face = sensors.face_of_channel[:, None] == sensors.face_of_channel[None, :]

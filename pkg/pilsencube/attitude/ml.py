@@ -17,6 +17,15 @@ information at the solution, and NaN where the fit is still inconsistent with th
 readings do not determine a direction (the Sun in eclipse or dark photodiodes; the Earth with six
 equal thermopiles).
 
+The real cube (``tolerances``, ``reject_faults``): the readings' covariance becomes the consider
+covariance R + J_c P J_c^T of the hardware's tolerances (:func:`pilsencube.likelihood.consider_whitening`;
+the residuals and Jacobians whitened by its Cholesky factor), so that a cube built within them is
+neither rejected nor over-trusted; and a scene whose fit fails the chi-square test has its channels
+tried as faulty (the largest normalised residuals, Baarda's w-test, and the channels farthest from
+what each kind of photodiode alone, or a nadir found robustly, predicts), each left out in turn and the
+scene fitted again, the best kept (``Estimate.faulty``), up to :data:`MAX_FAULTY` channels. See
+:mod:`pilsencube.sensors`.
+
 The forward model's angular responses are looked up in a 65536-row table
 (:data:`pilsencube.scene.RESPONSE_TABLE_SIZE`): with 2048 rows the readings moved in steps comparable to
 the noise, and most fits wandered through all their iterations.

@@ -1,0 +1,248 @@
+"""The real cube (issue 20's targets): built cubes, the hybrid bound, in-flight calibration and faults.
+
+Built cubes are drawn with photodiode gains 2 % rms, face normals 1 deg rms (each tangent axis), thermopile
+offsets 12.6 uV rms (0.5 K for an object at 25 deg C), nothing else; the proposed circuit
+(electronics_for), 600 km, uniform Sun (Fibonacci sphere) and nadir (uniform), albedo 0.30 and 288 K true,
+unknown to "ml" (fitted); the other estimators are told the nominal values. Every estimator is told the
+nominal hardware; "ml + tolerances" is told the tolerances too.
+
+1. Uncalibrated: N scenes, a new cube every CUBE_SCENES scenes; each estimator's Sun and Earth error
+   (median, p95, undetermined), ML's coverage (P(err <= 1 sigma), P(err <= 3 sigma)), against the median
+   hybrid bound (evaluate.crlb with the tolerances).
+2. Calibrated: one orbit of a tumbling cube (orbit.body_scenes, 600 km, 97.8 deg, 1-s steps: ~5 800
+   samples) calibrates one built cube (calibration.calibrate, timed); its parameters against the truth
+   (normals in the calibrated frame: the true normals' common rotation, which no calibration can see,
+   taken out); then N test scenes estimated before (tolerances) and after (the calibrated SensorSet),
+   against the median bound of the true hardware (evaluate.crlb(sensors=the cube)). Errors in the
+   calibrated frame (the truth turned by the common rotation) and, for the record, in the mechanical one.
+3. Faults: each kind on BPW 1 and on TPS 2 of a built cube, NF scenes: detected (Estimate.faulty names the
+   channel) where the fault moves the reading by more than 10 sigma (sigma: the reading's rms under the
+   consider covariance, noise and hardware); the Sun error there against the hybrid bound of the
+   remaining channels (evaluate.crlb(without=...)).
+
+Run: .venv/bin/python benchmarks/real_cube.py [N] [NF] [STEP_S]   (defaults 1000, 300, 1.0; prints tables, then
+JSON). Targets are reported, not asserted.
+"""
+import json
+import sys
+import time
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+import pilsencube as pc
+from pilsencube import calibration, evaluate, likelihood, orbit
+from pilsencube.electronics import electronics_for
+from pilsencube.sensors import FAULT_KINDS, NOMINAL, Tolerances, hardware_covariance
+
+TOLERANCES = Tolerances.only(gain=0.02, alignment_deg=1.0, tps_offset_V=12.6e-6)
+CUBE_SCENES = 5
+FIT = {"albedo": None, "earth_temperature_K": None}
+
+
+def built_readings(scenes, electronics, rng, cube_scenes=CUBE_SCENES, faults=None):
+    """Readings of ``scenes``, a new built cube every ``cube_scenes`` scenes (with ``faults`` if given)."""
+    n = scenes.shape[0]
+    values = {name: np.zeros((n, 6)) for name in ("epd_A", "bpw_A", "tps_C")}
+    for start in range(0, n, cube_scenes):
+        rows = slice(start, start + cube_scenes)
+        cube = NOMINAL.perturbed(TOLERANCES, rng)
+        cube = cube.with_faults(faults) if faults else cube
+        part = pc.simulate(pc.Scene(sun=scenes.sun[rows], nadir=scenes.nadir[rows]), noise=electronics, rng=rng,
+                           sensors=cube)
+        for name in values:
+            values[name][rows] = getattr(part, name)
+    return pc.Readings(**values, model="physical")
+
+
+def errors(est, scenes, frame=None):
+    sun, nadir = (scenes.sun, scenes.nadir) if frame is None else (frame.apply(scenes.sun), frame.apply(scenes.nadir))
+    return evaluate.angular_error_deg(est.sun_vector, sun), evaluate.angular_error_deg(est.earth_vector, nadir)
+
+
+def stats(err, rows, sigma=None):
+    err = err[rows]
+    ok = np.isfinite(err)
+    out = {"median": float(np.median(err[ok])) if ok.any() else np.nan,
+           "p95": float(np.percentile(err[ok], 95)) if ok.any() else np.nan,
+           "undetermined": float(np.mean(~ok))}
+    if sigma is not None:
+        sig = sigma[rows][ok]
+        out["within_1sigma"] = float(np.mean(err[ok] <= sig))
+        out["within_3sigma"] = float(np.mean(err[ok] <= 3 * sig))
+    return out
+
+
+def line(name, s, e):
+    cov = (f"  cover {s['within_1sigma']:.2f}/{s['within_3sigma']:.3f} {e['within_1sigma']:.2f}/"
+           f"{e['within_3sigma']:.3f}" if "within_1sigma" in s else "")
+    print(f"{name:28s} {s['median']:8.3f} {s['p95']:8.3f} {s['undetermined']:6.1%}   {e['median']:8.3f} "
+          f"{e['p95']:8.3f} {e['undetermined']:6.1%}{cov}")
+
+
+def uncalibrated(n, electronics, seed):
+    rng = np.random.default_rng(seed)
+    scenes = evaluate.uniform_scenes(n, rng)
+    lit, every = ~scenes.eclipsed, np.ones(n, dtype=bool)
+    readings = built_readings(scenes, electronics, rng)
+    designed = pc.simulate(scenes, noise=electronics, rng=np.random.default_rng(seed + 1))
+    bound = evaluate.crlb(scenes, electronics=electronics)
+    hybrid = evaluate.crlb(scenes, electronics=electronics, tolerances=TOLERANCES)
+    rows = {}
+    print(f"\n1. Uncalibrated, {n} scenes, a new built cube every {CUBE_SCENES}")
+    print(f"{'':28s} {'Sun med':>8s} {'p95':>8s} {'undet':>6s}   {'Earth med':>8s} {'p95':>8s} {'undet':>6s}")
+    runs = [("ml, as designed", designed, {"electronics": electronics, **FIT}, "ml"),
+            ("ml, built, told nominal", readings, {"electronics": electronics, **FIT}, "ml"),
+            ("ml + tolerances, built", readings, {"electronics": electronics, **FIT, "tolerances": TOLERANCES}, "ml"),
+            ("vector, built", readings, {}, "vector"), ("onboard, built", readings, {}, "onboard"),
+            ("thesis, built", readings, {}, "thesis")]
+    for name, read, kwargs, method in runs:
+        begin = time.perf_counter()
+        est = pc.estimate(read, method=method, **kwargs)
+        seconds = time.perf_counter() - begin
+        sun_err, earth_err = errors(est, scenes)
+        s = stats(sun_err, lit, est.sun_sigma_deg)
+        e = stats(earth_err, every, est.earth_sigma_deg)
+        rows[name] = {"sun": s, "earth": e, "seconds": seconds}
+        line(name, s, e)
+    for name, b in (("bound, as designed", bound), ("hybrid bound", hybrid)):
+        rows[name] = {"sun_median": float(np.nanmedian(b.sun_deg[lit])),
+                      "earth_median": float(np.nanmedian(b.earth_deg))}
+        print(f"{name:28s} {rows[name]['sun_median']:8.3f} {'':8s} {'':6s}   {rows[name]['earth_median']:8.3f}")
+    ml, vector = rows["ml + tolerances, built"], rows["vector, built"]
+    h = rows["hybrid bound"]
+    targets = {
+        "sun median <= 1.2 x hybrid": ml["sun"]["median"] / h["sun_median"],
+        "sun median < vector's": ml["sun"]["median"] / vector["sun"]["median"],
+        "sun p95 <= 3 x hybrid": ml["sun"]["p95"] / h["sun_median"],
+        "earth median <= 1.2 x hybrid": ml["earth"]["median"] / h["earth_median"],
+        "earth median < vector's": ml["earth"]["median"] / vector["earth"]["median"],
+        "earth p95 <= 3 x hybrid": ml["earth"]["p95"] / h["earth_median"],
+    }
+    print("ratios:", ", ".join(f"{k}: {v:.2f}" for k, v in targets.items()))
+    return {"rows": rows, "ratios": targets}
+
+
+def tumbling_orbit(step_s):
+    epoch = np.datetime64("2026-03-01T00:00:00")
+    path = orbit.CircularOrbit(altitude_km=600.0, inclination_deg=97.8, raan_deg=30.0, epoch=epoch)
+    t = orbit.time_range(epoch, path.period_s, step_s)
+    motion = orbit.rigid_body_motion(t, [0.05, 0.08, 0.11], inertia_kg_m2=[0.0017, 0.0020, 0.0023])
+    return orbit.body_scenes(path, motion, t)
+
+
+def calibrated(n, electronics, seed, step_s):
+    rng = np.random.default_rng(seed)
+    cube = NOMINAL.perturbed(TOLERANCES, rng)
+    samples = tumbling_orbit(step_s)
+    readings = pc.simulate(samples, noise=electronics, rng=rng, sensors=cube)
+    begin = time.perf_counter()
+    cal = calibration.calibrate(readings, electronics=electronics, tolerances=TOLERANCES,
+                                altitude_km=samples.altitude_km)
+    seconds = time.perf_counter() - begin
+    turn = calibration.common_rotation(cube)
+    truth = calibration.rotated(cube, -turn)
+    gain_err = np.abs(cal.sensors.scale - cube.scale)[:12]
+    normal_err = np.degrees(np.arccos(np.clip(np.sum(cal.sensors.normals * truth.normals, axis=-1), -1, 1)))
+    offset_err = np.abs(cal.sensors.offset - cube.offset)[12:]
+    print(f"\n2. Calibration on one orbit of a tumbling cube: {samples.shape[0]} samples "
+          f"({np.mean(samples.eclipsed):.0%} in eclipse), {seconds:.1f} s, {cal.iterations} iterations, "
+          f"{np.mean(cal.used):.1%} of the samples used")
+    print(f"   gains: max error {100 * gain_err.max():.4f} % (rms {100 * np.sqrt(np.mean(gain_err**2)):.4f} %, "
+          f"reported 1 sigma median {100 * np.nanmedian(cal.sigma['scale'][:12]):.4f} %)")
+    print(f"   photodiode normals (calibrated frame): max error {normal_err[:12].max():.4f} deg (reported 1 sigma "
+          f"median {np.nanmedian(cal.sigma['normal_deg'][:12]):.4f}); thermopile normals max "
+          f"{normal_err[12:].max():.4f} deg")
+    print(f"   TPS offsets: max error {1e6 * offset_err.max():.3f} uV of 12.6 uV rms; the common rotation (unseen) "
+          f"{np.degrees(np.linalg.norm(turn)):.3f} deg")
+    test = evaluate.uniform_scenes(n, np.random.default_rng(seed + 2))
+    lit = ~test.eclipsed
+    read = pc.simulate(test, noise=electronics, rng=np.random.default_rng(seed + 3), sensors=cube)
+    frame = Rotation.from_rotvec(-turn)
+    before = pc.estimate(read, method="ml", electronics=electronics, **FIT, tolerances=TOLERANCES)
+    after = pc.estimate(read, method="ml", electronics=electronics, **FIT, sensors=cal.sensors)
+    after_tol = pc.estimate(read, method="ml", electronics=electronics, **FIT, sensors=cal.sensors,
+                            tolerances=Tolerances.only(gain=2e-4, alignment_deg=0.01, tps_offset_V=0.1e-6))
+    vector = pc.estimate(read, method="vector")
+    true_bound = evaluate.crlb(test, electronics=electronics, sensors=cube)
+    out = {"samples": int(samples.shape[0]), "seconds": seconds, "iterations": cal.iterations,
+           "gain_max_error": float(gain_err.max()), "normal_max_error_deg": float(normal_err[:12].max()),
+           "tps_normal_max_error_deg": float(normal_err[12:].max()), "tps_offset_max_error_V": float(offset_err.max()),
+           "common_rotation_deg": float(np.degrees(np.linalg.norm(turn))),
+           "true_bound_sun_median": float(np.nanmedian(true_bound.sun_deg[lit])),
+           "true_bound_earth_median": float(np.nanmedian(true_bound.earth_deg))}
+    print(f"{'':28s} {'Sun med':>8s} {'p95':>8s} {'undet':>6s}   {'Earth med':>8s} {'p95':>8s} {'undet':>6s}")
+    for name, est, f in (("before (tolerances)", before, frame), ("after", after, frame),
+                         ("after + its own sigmas", after_tol, frame), ("vector (nominal)", vector, frame),
+                         ("after, mechanical frame", after, None)):
+        sun_err, earth_err = errors(est, test, f)
+        s = stats(sun_err, lit, est.sun_sigma_deg)
+        e = stats(earth_err, np.ones(n, dtype=bool), est.earth_sigma_deg)
+        out[name] = {"sun": s, "earth": e}
+        line(name, s, e)
+    print(f"{'bound of the true hardware':28s} {out['true_bound_sun_median']:8.4f} {'':8s} {'':6s}   "
+          f"{out['true_bound_earth_median']:8.4f}")
+    out["ratios"] = {"sun median <= 2 x true bound": out["after"]["sun"]["median"] / out["true_bound_sun_median"],
+                     "sun p95 (deg, <= 0.05)": out["after"]["sun"]["p95"],
+                     "gains max error (%, <= 0.2)": 100 * out["gain_max_error"],
+                     "normals max error (deg, <= 0.05)": out["normal_max_error_deg"],
+                     "seconds (< 60)": seconds}
+    print("ratios:", ", ".join(f"{k}: {v:.3g}" for k, v in out["ratios"].items()))
+    return out
+
+
+def faults(nf, electronics, seed):
+    rng = np.random.default_rng(seed)
+    scenes = evaluate.uniform_scenes(nf, rng)
+    lit = ~scenes.eclipsed
+    cube = NOMINAL.perturbed(TOLERANCES, rng)
+    clean = pc.simulate(scenes, noise=electronics, rng=np.random.default_rng(seed + 1), sensors=cube)
+    clean_measured = likelihood.measured(likelihood.stacked(clean), electronics)
+    sigma = likelihood.measured_sigma(clean, electronics)
+    derivatives = likelihood.hardware_derivatives(scenes, "physical", electronics, None, TOLERANCES)
+    spread = np.sqrt(sigma**2 + np.diagonal(hardware_covariance(derivatives, TOLERANCES, NOMINAL), axis1=-2, axis2=-1))
+    out = {}
+    print(f"\n3. Faults, {nf} scenes of one built cube (detected: where the fault moves the reading > 10 sigma)")
+    print(f"{'channel / kind':28s} {'moved':>6s} {'found':>7s} {'sunlit':>7s} {'others':>7s} {'Sun med':>8s} "
+          f"{'bound':>7s} {'ratio':>6s} {'undet':>6s}")
+    for channel in ("bpw1", "tps2"):
+        c = NOMINAL.channel_index(channel)
+        remaining = evaluate.crlb(scenes, electronics=electronics, tolerances=TOLERANCES, without=[c])
+        for kind in FAULT_KINDS:
+            read = pc.simulate(scenes, noise=electronics, rng=np.random.default_rng(seed + 1),
+                               sensors=cube.with_faults({channel: kind}))
+            moved = np.abs(likelihood.measured(likelihood.stacked(read), electronics)[:, c] - clean_measured[:, c])
+            big = moved > 10 * spread[:, c]
+            est = pc.estimate(read, method="ml", electronics=electronics, **FIT, tolerances=TOLERANCES)
+            found = est.faulty[:, c]
+            others = np.sum(est.faulty, axis=-1) - found
+            sun_err, _ = errors(est, scenes)
+            rows = big & lit
+            s = stats(sun_err, rows)
+            bound = float(np.nanmedian(remaining.sun_deg[rows])) if rows.any() else np.nan
+            key = f"{channel} {kind}"
+            out[key] = {"moved_10sigma": float(np.mean(big)),
+                        "detected": float(np.mean(found[big])) if big.any() else np.nan,
+                        "detected_sunlit": float(np.mean(found[rows])) if rows.any() else np.nan,
+                        "other_channels_left_out": float(np.mean(others[big] > 0)) if big.any() else np.nan,
+                        "sun": s, "remaining_bound_sun_median": bound, "ratio": s["median"] / bound}
+            r = out[key]
+            print(f"{key:28s} {r['moved_10sigma']:6.0%} {r['detected']:7.1%} {r['detected_sunlit']:7.1%} "
+                  f"{r['other_channels_left_out']:7.1%} {s['median']:8.3f} {bound:7.3f} {r['ratio']:6.2f} "
+                  f"{s['undetermined']:6.1%}")
+    return out
+
+
+def main(n=1000, nf=300, step_s=1.0, seed=20):
+    electronics = electronics_for(pc.simulate(evaluate.uniform_scenes(4000, np.random.default_rng(seed))))
+    result = {"n": n, "nf": nf, "step_s": step_s}
+    result["uncalibrated"] = uncalibrated(n, electronics, seed)
+    result["calibrated"] = calibrated(n, electronics, seed + 10, step_s)
+    result["faults"] = faults(nf, electronics, seed + 20)
+    json.dump(result, sys.stdout, indent=1, default=float)
+    print()
+
+
+if __name__ == "__main__":
+    args = sys.argv[1:]
+    main(*[convert(a) for convert, a in zip((int, int, float), args)])

@@ -268,15 +268,19 @@ def test_least_squares_works_in_blocks(rng, monkeypatch):
     from pilsencube import attitude
 
     monkeypatch.setitem(attitude.BLOCKS, "least_squares", 16)
-    small, large = _random_scene(rng, 32), _random_scene(rng, 96)
+    # The same three blocks once and three times over (a block's working memory depends on how many of
+    # its scenes try the cube's corners, so the larger batch repeats the smaller's blocks).
+    small = _random_scene(rng, 48)
+    large = pc.Scene(sun=np.tile(small.sun, (3, 1)), nadir=np.tile(small.nadir, (3, 1)))
     r_small, r_large = pc.simulate(small), pc.simulate(large)
+    pc.estimate(r_small, method="least_squares")  # tables built before memory is traced
     peaks = []
     for r in (r_small, r_large):
         tracemalloc.start()
         e = pc.estimate(r, method="least_squares")
         peaks.append(tracemalloc.get_traced_memory()[1])
         tracemalloc.stop()
-    assert (peaks[1] - peaks[0]) / 64 < 1024  # bytes per scene beyond a block
+    assert (peaks[1] - peaks[0]) / 96 < 1024  # bytes per scene beyond a block
     assert np.median(angular_error_deg(e.earth_vector, large.nadir)) < 0.01  # the blocks are put back in order
 
 

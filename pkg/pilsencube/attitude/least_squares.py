@@ -37,9 +37,10 @@ def _predict(params, model, assumed):
 
 
 def _residuals(r, observed, scales):
-    """Differences in units of each reading's tolerance (see ``_tolerances``)."""
-    return np.concatenate([(r.epd_A - observed.epd_A) / scales[0], (r.bpw_A - observed.bpw_A) / scales[1],
-                           (r.tps_C - observed.tps_C) / scales[2]], axis=-1)
+    """Differences in units of each reading's tolerance (see ``_tolerances``); ``observed``, ``scales``:
+    (EPD, BPW, TPS) arrays of the rows predicted."""
+    return np.concatenate([(r.epd_A - observed[0]) / scales[0], (r.bpw_A - observed[1]) / scales[1],
+                           (r.tps_C - observed[2]) / scales[2]], axis=-1)
 
 
 def _tolerances(readings, curves):
@@ -53,65 +54,139 @@ def _tolerances(readings, curves):
             np.ones_like(readings.tps_C))
 
 
-def _fit(params, readings, model, assumed, scales, iterations):
-    """Levenberg-Marquardt on a batch of starting points (..., 4); returns the fitted points and costs.
+#: A scene stops once an accepted step moves none of its four angles by more than this, rad (1e-9 rad is
+#: 6e-8 deg, far below what ideal readings resolve), or once its damping shows no step can lower its cost.
+STOP_STEP_RAD = 1e-9
+STOP_DAMPING = 1e8
 
-    Readings far outside what the model can give make residuals overflow: those costs are inf and such
-    steps are refused (a non-finite trial keeps the point it started from).
+
+def _fit(params, observed, scales, model, assumed, iterations, stop_rad=STOP_STEP_RAD):
+    """Levenberg-Marquardt on rows of starting points (M, 4) with their readings and scales (each (M, 6)).
+
+    Returns the fitted points, their costs and how many iterations each row took. Each row stops on its
+    own (see :data:`STOP_STEP_RAD`); only the rows still moving are evaluated. Readings far outside what
+    the model can give make residuals overflow: those costs are inf and such steps are refused (a
+    non-finite trial keeps the point it started from).
     """
     with np.errstate(over="ignore", invalid="ignore"):
-        return _levenberg_marquardt(params, readings, model, assumed, scales, iterations)
+        return _levenberg_marquardt(params, observed, scales, model, assumed, iterations, stop_rad)
 
 
-def _levenberg_marquardt(params, readings, model, assumed, scales, iterations):
-    damping = np.full(params.shape[:-1], 1e-2)
-    cost = np.sum(_residuals(_predict(params, model, assumed), readings, scales) ** 2, axis=-1)
+def _levenberg_marquardt(params, observed, scales, model, assumed, iterations, stop_rad):
+    params = np.array(params, dtype=float)
+    m = len(params)
+    damping = np.full(m, 1e-2)
+    res = _residuals(_predict(params, model, assumed), observed, scales)  # (m, 18) at params
+    cost = np.sum(res**2, axis=-1)
+    jtj, grad = np.zeros((m, 4, 4)), np.zeros((m, 4))
+    stale = np.ones(m, dtype=bool)  # the Jacobian at params is still to be taken (a refused step keeps it)
+    taken = np.zeros(m, dtype=int)
     eye = np.eye(4)
-    offsets = STEP_RAD * eye.reshape((4,) + (1,) * (params.ndim - 1) + (4,))
+    offsets = STEP_RAD * eye[:, None, :]  # (4, 1, 4)
+    active = np.arange(m)
     for _ in range(iterations):
-        res = _residuals(_predict(np.concatenate([params[None], params[None] + offsets]), model, assumed), readings,
-                         scales)
-        jac = np.moveaxis((res[1:] - res[0]) / STEP_RAD, 0, -1)  # (..., 18, 4)
-        jtj = np.swapaxes(jac, -1, -2) @ jac
-        grad = np.swapaxes(jac, -1, -2) @ res[0][..., None]
-        lhs = jtj + damping[..., None, None] * (np.diagonal(jtj, axis1=-2, axis2=-1)[..., None] * eye + 1e-9 * eye)
-        trial = params - np.linalg.solve(lhs, grad)[..., 0]
-        trial = np.where(np.isfinite(trial).all(axis=-1, keepdims=True), trial, params)
-        trial_cost = np.sum(_residuals(_predict(trial, model, assumed), readings, scales) ** 2, axis=-1)
-        better = trial_cost < cost
-        params = np.where(better[..., None], trial, params)
-        cost = np.where(better, trial_cost, cost)
-        damping = np.where(better, damping / 3, damping * 4)
-    return params, cost
+        if not active.size:
+            break
+        new = active[stale[active]]
+        if new.size:
+            obs, sc = [o[new] for o in observed], [s[new] for s in scales]
+            moved = _residuals(_predict(params[new][None] + offsets, model, assumed), obs, sc)
+            jac = np.moveaxis((moved - res[new]) / STEP_RAD, 0, -1)  # (k, 18, 4)
+            jtj[new] = np.swapaxes(jac, -1, -2) @ jac
+            grad[new] = (np.swapaxes(jac, -1, -2) @ res[new][..., None])[..., 0]
+            stale[new] = False
+        p, d, a = params[active], damping[active], jtj[active]
+        lhs = a + d[:, None, None] * (np.diagonal(a, axis1=-2, axis2=-1)[..., None] * eye + 1e-9 * eye)
+        trial = p - np.linalg.solve(lhs, grad[active][..., None])[..., 0]
+        trial = np.where(np.isfinite(trial).all(axis=-1, keepdims=True), trial, p)
+        obs, sc = [o[active] for o in observed], [s[active] for s in scales]
+        trial_res = _residuals(_predict(trial, model, assumed), obs, sc)
+        trial_cost = np.sum(trial_res**2, axis=-1)
+        better = trial_cost < cost[active]
+        small = np.isfinite(trial_cost) & (np.max(np.abs(trial - p), axis=-1) <= stop_rad)
+        kept = active[better]
+        params[kept], cost[kept], res[kept], stale[kept] = trial[better], trial_cost[better], trial_res[better], True
+        damping[active] = np.where(better, d / 3, d * 4)
+        taken[active] += 1
+        active = active[~small & (damping[active] < STOP_DAMPING)]
+    return params, cost, taken
 
 
 #: Extra starting directions for the Sun: the eight corners of the cube.
 CORNERS = np.array([[x, y, z] for x in (1, -1) for y in (1, -1) for z in (1, -1)], dtype=float) / np.sqrt(3)
 
 
+#: Scenes whose fit from the vector estimate explains the readings (rms residual at most one tolerance)
+#: are done; the others try the cube's corners too: each corner takes :data:`SCREEN_ITERATIONS`
+#: iterations, then the :data:`KEPT_STARTS` cheapest of each scene go on.
+SCREEN_ITERATIONS = 6
+RETRY_COST = 0.01
+KEPT_STARTS = 2
+#: Stage 1 finds the basin: its scenes stop at steps below this, rad.
+SCREEN_STOP_RAD = 1e-7
+
+
+def _rows(arrays, rows):
+    return [a[rows] for a in arrays]
+
+
+def _basin_then_refine(params, rows, observed, brightest, tolerances, model, assumed, iterations, done=0):
+    """Stage 1 (scaled by the brightest readings; ``done`` iterations already taken) on starts (M, 4) of
+    scenes ``rows``, then stage 2 (relative tolerances); the fitted points and their stage-2 costs."""
+    params, _, _ = _fit(params, _rows(observed, rows), _rows(brightest, rows), model, assumed,
+                        iterations - done, stop_rad=SCREEN_STOP_RAD)
+    params, cost, _ = _fit(params, _rows(observed, rows), _rows(tolerances, rows), model, assumed, iterations)
+    return params, cost
+
+
 def least_squares_estimate(readings, model="physical", altitude_km=DEFAULT_ALTITUDE_KM, albedo=EARTH_ALBEDO,
                            earth_temperature_K=EARTH_TEMPERATURE_K, iterations=12):
     """See :func:`pilsencube.estimate` (method="least_squares"); the assumed scene's values are scalars here.
 
-    Several starts (the vector estimate's Sun and the cube's eight corners, each with the vector
-    estimate's Earth) are fitted at once, each reading scaled by its detector's brightest value; the best
-    is refined with relative tolerances (see ``_tolerances``).
+    Two stages from the vector estimate: each reading scaled by its detector's brightest value (finds
+    the basin), then by relative tolerances (see ``_tolerances``: the faces at grazing incidence settle
+    the details), ``iterations`` each, every scene stopping on its own once its steps are negligible
+    (:data:`STOP_STEP_RAD`). Scenes that fit leaves unexplained try the cube's eight corners as Suns
+    (see :data:`SCREEN_ITERATIONS`) and keep whichever fit explains the readings best. Cost: a few ms a
+    scene (about a hundred forward-model evaluations) where the vector estimate's start explains the
+    readings, some four times that where the corners are tried.
     """
     assumed = {"altitude_km": altitude_km, "albedo": albedo, "earth_temperature_K": earth_temperature_K}
     curves = model_curves(model, **assumed)
     start = vector_estimate(readings, model, **assumed)
     shape = np.shape(start.earth_az)
+    n = int(np.prod(shape))
+    observed = [np.reshape(getattr(readings, f), (n, 6)) for f in ("epd_A", "bpw_A", "tps_C")]
+    brightest = [np.full((n, 6), v) for v in (curves["epd_sun"][1][0], curves["bpw_sun"][1][0], 100.0)]
+    tolerances = [np.reshape(np.broadcast_to(t, readings.epd_A.shape), (n, 6))
+                  for t in _tolerances(readings, curves)]
     earth = np.radians(np.stack([np.nan_to_num(start.earth_az), np.nan_to_num(start.earth_el)], axis=-1))
-    suns = [np.stack([np.nan_to_num(start.sun_az), np.nan_to_num(start.sun_el)], axis=-1)]
-    suns += [np.broadcast_to(np.stack(vector_to_azel(c), axis=-1), shape + (2,)) for c in CORNERS]
-    params = np.stack([np.concatenate([np.radians(s), earth], axis=-1) for s in suns])  # (S, ..., 4)
-    # Stage 1, every start, each reading scaled by its detector's brightest value: finds the basin.
-    brightest = (curves["epd_sun"][1][0], curves["bpw_sun"][1][0], 100.0)
-    fitted, cost = _fit(params, readings, model, assumed, brightest, iterations)
-    best = np.argmin(cost, axis=0)
-    params = np.take_along_axis(fitted, best[None, ..., None], axis=0)[0]
-    # Stage 2, from the best: relative tolerances let the faces at grazing incidence settle the details.
-    params, cost = _fit(params, readings, model, assumed, _tolerances(readings, curves), iterations)
+    earth = earth.reshape(n, 2)
+    sun = np.radians(np.stack([np.nan_to_num(start.sun_az), np.nan_to_num(start.sun_el)], axis=-1))
+    every = np.arange(n)
+    params, cost = _basin_then_refine(np.concatenate([sun.reshape(n, 2), earth], axis=-1), every, observed,
+                                      brightest, tolerances, model, assumed, iterations)
+    retry = np.flatnonzero(~(cost <= RETRY_COST))
+    if retry.size:  # the corners, screened: the cheapest few of each scene go on
+        corners = np.radians(np.stack(vector_to_azel(CORNERS), axis=-1))  # (8, 2)
+        starts = np.concatenate([np.broadcast_to(corners[:, None], (8, retry.size, 2)),
+                                 np.broadcast_to(earth[retry], (8, retry.size, 2))], axis=-1)
+        rows = np.tile(retry, 8)
+        screened, screen_cost, _ = _fit(starts.reshape(-1, 4), _rows(observed, rows), _rows(brightest, rows),
+                                        model, assumed, min(SCREEN_ITERATIONS, iterations),
+                                        stop_rad=SCREEN_STOP_RAD)
+        screened, screen_cost = screened.reshape(8, retry.size, 4), screen_cost.reshape(8, retry.size)
+        keep = np.argsort(screen_cost, axis=0, kind="stable")[:KEPT_STARTS]  # (K, r)
+        kept = np.take_along_axis(screened, keep[..., None], axis=0).reshape(-1, 4)
+        rows = np.tile(retry, len(keep))
+        fitted, fitted_cost = _basin_then_refine(kept, rows, observed, brightest, tolerances, model, assumed,
+                                                 iterations, done=min(SCREEN_ITERATIONS, iterations))
+        fitted, fitted_cost = fitted.reshape(len(keep), retry.size, 4), fitted_cost.reshape(len(keep), retry.size)
+        best = np.argmin(np.where(np.isnan(fitted_cost), np.inf, fitted_cost), axis=0)
+        fitted, fitted_cost = fitted[best, np.arange(retry.size)], fitted_cost[best, np.arange(retry.size)]
+        better = fitted_cost < cost[retry]
+        params[retry[better]], cost[retry[better]] = fitted[better], fitted_cost[better]
+    params, cost = params.reshape(shape + (4,)), cost.reshape(shape)
     sun, nadir = _vectors(params[..., 0], params[..., 1]), _vectors(params[..., 2], params[..., 3])
     blind = tps_without_contrast(readings.tps_C)
     hidden = in_eclipse(sun, nadir, altitude_km) | (np.max(readings.bpw_A, axis=-1) <= 0) | blind

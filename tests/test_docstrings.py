@@ -15,6 +15,9 @@ import pilsencube
 MODULES = sorted(m.name for m in pkgutil.walk_packages(pilsencube.__path__, "pilsencube."))
 # Modules whose docstrings are complete; each one finished joins the list, until it is all of MODULES.
 COMPLETE: set[str] = {
+    "pilsencube.attitude.onboard",
+    "pilsencube.attitude.thesis",
+    "pilsencube.attitude.vector",
     "pilsencube.cli",
     "pilsencube.constants",
     "pilsencube.detectors",

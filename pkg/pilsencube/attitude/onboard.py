@@ -33,7 +33,41 @@ def earth_threshold_C(model="physical", altitude_km=DEFAULT_ALTITUDE_KM, albedo=
     """The thermopile reading above which a face must see the Earth, deg C.
 
     The warmest the Sun alone makes a thermopile read (normal incidence, the Earth behind the face:
-    :func:`pilsencube.scene.face_sweep`'s ``"sun"`` source) plus :data:`MARGIN_C`.
+    :func:`pilsencube.scene.face_sweep`'s ``"sun"`` source) plus :data:`MARGIN_C`. It replaces the
+    thesis's ``TvisEarth`` (-202.4 deg C), which the physical model's Sun alone exceeds. Cached per
+    combination of arguments.
+
+    Parameters
+    ----------
+    model : {"physical", "thesis"}, optional
+        The forward model that predicts the thermopile's reading.
+    altitude_km : float, km, optional
+        Altitude above the mean Earth radius (scalar).
+    albedo : float, optional
+        Lambertian albedo of the Earth, in [0, 1] (scalar).
+    earth_temperature_K : float, K, optional
+        The Earth's blackbody temperature (scalar).
+
+    Returns
+    -------
+    float
+        The threshold, deg C: a face whose thermopile reads more sees the Earth.
+
+    References
+    ----------
+    Replaces Karel 2013's ``TvisEarth`` (sec. 5.2 and 5.3.3; script D.5, line 51).
+
+    Examples
+    --------
+    In the physical model the Sun alone warms a thermopile far above the thesis's -202.4 deg C, so that
+    threshold would give the Sun's faces to the Earth; in the thesis's model it stays below:
+
+    >>> from pilsencube import thesis_data as td
+    >>> from pilsencube.attitude.onboard import earth_threshold_C
+    >>> f"{earth_threshold_C():.1f} deg C (physical), {earth_threshold_C('thesis'):.1f} deg C (thesis)"
+    '-108.9 deg C (physical), -233.0 deg C (thesis)'
+    >>> td.TVIS_EARTH_C
+    -202.4
     """
     return _threshold(model, float(altitude_km), float(albedo), float(earth_temperature_K))
 
@@ -52,7 +86,53 @@ def _decode(codes):
 
 def onboard_estimate(readings, model="physical", altitude_km=DEFAULT_ALTITUDE_KM, albedo=EARTH_ALBEDO,
                      earth_temperature_K=EARTH_TEMPERATURE_K):
-    """See :func:`pilsencube.estimate` (method="onboard"); the assumed values are scalars here."""
+    """The repaired on-board algorithm on a batch of readings: the Sun's and the Earth's azimuth and elevation.
+
+    The thesis's structure (:func:`pilsencube.attitude.thesis.thesis_codes`: the face split and the 5 deg
+    codes), with the face split's threshold from :func:`earth_threshold_C` and each code matrix decoded
+    through the ``"vector"`` look-up tables (:func:`pilsencube.lut.lookup_cdeg` on the 30-bit unique
+    vector, centidegrees). :func:`pilsencube.estimate` with ``method="onboard"`` checks the arguments
+    and calls this.
+
+    Parameters
+    ----------
+    readings : pilsencube.Readings
+        A batch of readings of batch shape (...), six faces.
+    model : {"physical", "thesis", "published"}, optional
+        The quantisers: generated from the physical or the thesis's forward model, or the thesis's
+        printed ones (``"published"``; its threshold then comes from the physical model).
+    altitude_km : float, km, optional
+        Altitude above the mean Earth radius the quantisers and the threshold assume (scalar).
+    albedo : float, optional
+        Lambertian albedo of the Earth, in [0, 1], that they assume (scalar).
+    earth_temperature_K : float, K, optional
+        The Earth's blackbody temperature that they assume (scalar).
+
+    Returns
+    -------
+    pilsencube.attitude.common.Estimate
+        ``sun_az``, ``sun_el``, ``earth_az``, ``earth_el``, deg, shape (...), NaN where undetermined;
+        ``per_detector``, ``codes``, ``sun_error_kind`` and ``sun_error_deg`` as for
+        :func:`pilsencube.attitude.thesis.thesis_estimate`, ``method="onboard"``.
+
+    References
+    ----------
+    Karel 2013, sec. 5.3 (the structure kept) and 5.3.5 (the look-up tables); the azimuth rule is the
+    package's, not sec. 5.3.2's.
+
+    Examples
+    --------
+    The Sun at [30, 20] and the Earth at [200, -40] in the thesis's model:
+
+    >>> import pilsencube as pc
+    >>> from pilsencube.attitude.onboard import onboard_estimate
+    >>> scene = pc.Scene(sun=pc.azel_to_vector(30.0, 20.0), nadir=pc.azel_to_vector(200.0, -40.0))
+    >>> est = onboard_estimate(pc.simulate(scene, model="thesis"), model="thesis")
+    >>> f"Sun [{float(est.sun_az):.1f}, {float(est.sun_el):.1f}] deg"
+    'Sun [34.1, 22.5] deg'
+    >>> f"Earth [{float(est.earth_az):.1f}, {float(est.earth_el):.1f}] deg"
+    'Earth [202.2, -37.5] deg'
+    """
     assumed = {"altitude_km": altitude_km, "albedo": albedo, "earth_temperature_K": earth_temperature_K}
     threshold = earth_threshold_C(model if model != "published" else "physical", **assumed)
     codes, kind, error_deg = thesis_codes(readings, quantizers_for(model, **assumed), threshold)

@@ -27,14 +27,44 @@ def _angle(code):
 
 
 def apply_rules(lit, beta_deg):
-    """Sec. 5.3.2's rules on which faces are lit and each face's angle above its plane (beta, deg).
+    """Sec. 5.3.2's rules: azimuth and elevation from which faces are lit and their angles above their planes.
 
     Elevation beta(5) or -beta(6), else 0. Azimuth: faces 1 and 2 lit -> beta(2); 1 and 4 -> 360 - beta(4);
     1 only -> 0; 3 and 2 -> 180 - beta(2); 3 and 4 -> 180 + beta(4); 3 only -> 180; 2 only -> 90; 4 only -> 270.
+    Face 1 is +X, 2 is +Y, 3 is -X, 4 is -Y, 5 is +Z, 6 is -Z of the body frame.
+
+    Parameters
+    ----------
+    lit : array_like of bool, shape (..., 6)
+        Which of faces 1 ... 6 are lit.
+    beta_deg : array_like, shape (..., 6)
+        Each face's angle of the source above the face's plane (90 deg minus the angle of incidence),
+        deg; only faces 2, 4, 5 and 6 enter the rules, and only where they are lit.
 
     Returns
     -------
-    az_deg, el_deg : ndarray, NaN where no face is lit (azimuth: where no side face is lit).
+    az_deg, el_deg : ndarray, shape (...)
+        Azimuth in [0, 360) and elevation in [-90, 90], deg, in the body frame. NaN where no face is lit;
+        the azimuth also NaN where no side face (1-4) is lit (the script gives 270 there: an erratum).
+
+    References
+    ----------
+    Karel 2013, sec. 5.3.2 (the rules and their worked examples) and script D.5.
+
+    Examples
+    --------
+    Sec. 5.3.2's worked example: faces 1, 2 and 5 lit, the Sun 30 deg above face 2's plane and 50 deg
+    above face 5's, is [30, 50]:
+
+    >>> import numpy as np
+    >>> from pilsencube.attitude.thesis import apply_rules
+    >>> lit = np.array([True, True, False, False, True, False])
+    >>> beta_deg = np.array([0.0, 30.0, 0.0, 0.0, 50.0, 0.0])
+    >>> az, el = apply_rules(lit, beta_deg)
+    >>> f"az {float(az):.1f} deg, el {float(el):.1f} deg"
+    'az 30.0 deg, el 50.0 deg'
+    >>> [float(x) for x in apply_rules(np.zeros(6, dtype=bool), beta_deg)]  # nothing lit: undetermined
+    [nan, nan]
     """
     el = np.where(lit[..., 4], beta_deg[..., 4], np.where(lit[..., 5], -beta_deg[..., 5], 0.0))
     x1, y2, x3, y4 = lit[..., 0], lit[..., 1], lit[..., 2], lit[..., 3]
@@ -49,18 +79,93 @@ def apply_rules(lit, beta_deg):
 
 
 def azel_from_codes(codes):
-    """The rules (script D.5, the ``ELsunEPD`` and ``AZsunEPD`` blocks) on a code matrix (..., 6).
+    """Azimuth and elevation from six faces' 5-bit codes: script D.5's rules on a code matrix.
 
-    A face counts as lit when its code is 0-18; beta = 90 deg - the bin centre (Table C.3).
+    A face counts as lit when its code is 0-18 (19, "no current", and 31, "not used", are unlit: the
+    script took 19 as lit, an erratum); beta = 90 deg minus the bin centre (Table C.3,
+    :func:`pilsencube.quantize.face_plane_angle_deg`), then :func:`apply_rules`.
+
+    Parameters
+    ----------
+    codes : array_like of int, shape (..., 6)
+        The codes of faces 1 ... 6: 0 ... 19, or 31 for a face not used (one row of a code matrix such
+        as ``EPDsun``; see :func:`thesis_codes`).
+
+    Returns
+    -------
+    az_deg, el_deg : ndarray, shape (...)
+        Azimuth in [0, 360) and elevation in [-90, 90], deg, in the body frame; NaN where undetermined
+        (as :func:`apply_rules`).
+
+    References
+    ----------
+    Karel 2013, script D.5 (the ``ELsunEPD`` and ``AZsunEPD`` blocks), sec. 5.3.2 and Table C.3.
+
+    Examples
+    --------
+    Face 2 in code 6 (25-30 deg from its normal: 62.5 deg above its plane) and face 5 in code 9
+    (47.5 deg above its plane):
+
+    >>> import numpy as np
+    >>> from pilsencube.attitude.thesis import azel_from_codes
+    >>> az, el = azel_from_codes([5, 6, 31, 31, 9, 31])
+    >>> f"az {float(az):.1f} deg, el {float(el):.1f} deg"
+    'az 62.5 deg, el 47.5 deg'
+    >>> azel_from_codes(np.full((2, 3, 6), 31))[0].shape  # a batch of unused faces: NaN of the batch's shape
+    (2, 3)
     """
     k = np.asarray(codes)
     return apply_rules(k < CODE_UNLIT, _angle(k))
 
 
 def thesis_codes(readings, quantizers, tvis_earth_C=td.TVIS_EARTH_C):
-    """The five code matrices of script D.5 and the credibility report (flow chart E.3).
+    """The five code matrices of script D.5 and the Sun's credibility report (flow chart E.3).
 
-    ``tvis_earth_C``: the thermopile reading above which a face sees the Earth (the thesis: -202.4 deg C).
+    The thermopiles split the faces (sec. 5.3.3): of the faces reading more than ``tvis_earth_C``, the two
+    warmest of faces 1-4 and the warmer of 5/6 are the Earth's and give its codes; every face that sees
+    the Earth is barred from the Sun, and the three brightest of the others give the Sun's codes, each
+    photodiode through its own quantiser (5 deg codes, sec. 5.3.4).
+
+    Parameters
+    ----------
+    readings : pilsencube.Readings
+        A batch of readings of batch shape (...), six faces.
+    quantizers : mapping of str to pilsencube.quantize.Quantizer
+        The quantisers ``"epd_sun"``, ``"epd_albedo"``, ``"bpw_sun"``, ``"bpw_albedo"`` (photocurrents, A)
+        and ``"tps"`` (apparent temperatures, deg C), as :func:`pilsencube.quantize.quantizers_for` returns
+        them.
+    tvis_earth_C : float, deg C, optional
+        The thermopile reading above which a face sees the Earth (the thesis's ``TvisEarth``, -202.4 deg C,
+        its model's Earth at 90 deg).
+
+    Returns
+    -------
+    codes : dict of str to ndarray of int64, shape (..., 6)
+        ``"EPDsun"``, ``"EPDalbedo"``, ``"BPWsun"``, ``"BPWalbedo"``, ``"TPSalbedo"``: each face's code
+        0 ... 19, 31 where the face is not used for that source.
+    kind : ndarray of int, shape (..., 6)
+        The credibility report of each face: 0 none, 1 the Sun's position is wrong by "at least",
+        2 by "at most" ``error_deg`` (a face that sees the Earth but was not used for it).
+    error_deg : ndarray, shape (..., 6)
+        The angle the report names (``azimut`` of the face's TPS code), deg; NaN where ``kind`` is 0.
+
+    References
+    ----------
+    Karel 2013, sec. 5.3.3-5.3.4, script D.5 and flow chart E.3.
+
+    Examples
+    --------
+    Script D.5's own input set (typos fixed) through the thesis's printed quantisers:
+
+    >>> import pilsencube as pc
+    >>> from pilsencube import thesis_data as td
+    >>> from pilsencube.attitude.thesis import thesis_codes
+    >>> readings = pc.Readings(epd_A=td.D5_EPD_A, bpw_A=td.D5_BPW_A, tps_C=td.D5_TPS_C)
+    >>> codes, kind, error_deg = thesis_codes(readings, pc.quantize.quantizers_for("published"))
+    >>> codes["EPDsun"].tolist(), codes["TPSalbedo"].tolist()
+    ([31, 4, 11, 31, 31, 5], [4, 31, 31, 31, 18, 31])
+    >>> kind.tolist()  # no face reports an error in the Sun's position
+    [0, 0, 0, 0, 0, 0]
     """
     epd, bpw, tps = readings.epd_A, readings.bpw_A, readings.tps_C
     earth_used, earth_other, sun_candidate = face_split(tps, tvis_earth_C)
@@ -82,10 +187,55 @@ def thesis_codes(readings, quantizers, tvis_earth_C=td.TVIS_EARTH_C):
 
 def thesis_estimate(readings, model="published", altitude_km=DEFAULT_ALTITUDE_KM, albedo=EARTH_ALBEDO,
                     earth_temperature_K=EARTH_TEMPERATURE_K):
-    """The thesis's algorithm on a batch of readings; see :func:`pilsencube.estimate`.
+    """The thesis's algorithm on a batch of readings: the Sun's and the Earth's azimuth and elevation.
 
-    ``altitude_km``, ``albedo`` and ``earth_temperature_K`` (scalars) shape the quantisers generated from
-    the ``"thesis"`` or ``"physical"`` model; the ``"published"`` ones are fixed.
+    :func:`thesis_codes` (the face split and the 5 deg codes), then :func:`azel_from_codes` on each code
+    matrix; the Sun combines the EPD and BPW results, the Earth those of all three detectors (NaN where
+    the thermopiles show no contrast, and the face split would be the tie rule's, not the Earth's).
+    :func:`pilsencube.estimate` with ``method="thesis"`` checks the arguments and calls this.
+
+    Parameters
+    ----------
+    readings : pilsencube.Readings
+        A batch of readings of batch shape (...), six faces.
+    model : {"published", "thesis", "physical"}, optional
+        The quantisers: the thesis's printed tables (``"published"``), or tables generated from the
+        thesis's or the physical forward model.
+    altitude_km : float, km, optional
+        Altitude above the mean Earth radius the generated quantisers assume (scalar).
+    albedo : float, optional
+        Lambertian albedo of the Earth, in [0, 1], the generated quantisers assume (scalar).
+    earth_temperature_K : float, K, optional
+        The Earth's blackbody temperature the generated quantisers assume (scalar). The ``"published"``
+        quantisers are fixed (600 km, 0.30, 288 K) whatever ``altitude_km``, ``albedo`` and
+        ``earth_temperature_K`` say.
+
+    Returns
+    -------
+    pilsencube.attitude.common.Estimate
+        ``sun_az``, ``sun_el``, ``earth_az``, ``earth_el``, deg, shape (...), NaN where undetermined;
+        ``per_detector`` (``"sun_epd"``, ``"sun_bpw"``, ``"earth_epd"``, ``"earth_bpw"``,
+        ``"earth_tps"`` -> (az, el)), ``codes``, ``sun_error_kind`` and ``sun_error_deg`` as
+        :func:`thesis_codes` returns them, ``method="thesis"``.
+
+    References
+    ----------
+    Karel 2013, sec. 5.3, script D.5 and flow charts E.1-E.3.
+
+    Examples
+    --------
+    Script D.5's input set gives the thesis's printed result (Sun at [107.5, -67.5], the Earth's
+    elevation 2.5 deg):
+
+    >>> import pilsencube as pc
+    >>> from pilsencube import thesis_data as td
+    >>> from pilsencube.attitude.thesis import thesis_estimate
+    >>> readings = pc.Readings(epd_A=td.D5_EPD_A, bpw_A=td.D5_BPW_A, tps_C=td.D5_TPS_C)
+    >>> est = thesis_estimate(readings)
+    >>> f"Sun [{float(est.sun_az):.1f}, {float(est.sun_el):.1f}] deg, Earth el {float(est.earth_el):.1f} deg"
+    'Sun [107.5, -67.5] deg, Earth el 2.5 deg'
+    >>> td.D5_OUTPUT_DEG["AZsunEPD"], td.D5_OUTPUT_DEG["ELsunEPD"], td.D5_OUTPUT_DEG["ELalbedoEPD"]
+    (107.5, -67.5, 2.5)
     """
     codes, kind, error_deg = thesis_codes(readings, quantizers_for(model, altitude_km, albedo, earth_temperature_K))
     per = {

@@ -1,9 +1,11 @@
 """A vector estimator: each reading inverted continuously into an angle, the direction rebuilt.
 
-For a direction d and the axis-aligned faces, cos(theta_1) - cos(theta_3) = 2 d_x and so on; with only
-one face of each pair lit the other contributes 0 (d_x = cos(theta_1) when face 3 is dark). Each face's
-cos(theta) comes from inverting the model's reading-vs-angle curve (no 5 deg bins; linear in cos(theta)
-between its 1-deg points).
+For a unit direction d and the axis-aligned faces, cos(theta_1) - cos(theta_3) = d_x and so on when,
+as for the Sun on the photodiodes, the face turned away reads nothing and counts 0 (d_x = cos(theta_1)
+when face 3 is dark). The thermopiles' curve spans 0-180 deg, so the Earth's cosines keep their sign
+(cos(theta_3) = -d_x) and the difference is 2 d_x; the direction is the difference normalised either
+way. Each face's cos(theta) comes from inverting the model's reading-vs-angle curve (no 5 deg bins;
+linear in cos(theta) between its 1-deg points).
 
 The Earth comes from the six TPS readings inverted on the apparent-temperature-vs-nadir-angle curve over
 0-180 deg, once the current Sun's heat is taken out of them (exactly: the Sun's share of a thermopile
@@ -87,9 +89,10 @@ def _mean_direction(a, b):
 
 def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, albedo=EARTH_ALBEDO,
                     earth_temperature_K=EARTH_TEMPERATURE_K, passes=4):
-    """See :func:`pilsencube.estimate` (method="vector"); the assumed scene's values are scalars here.
+    """The vector estimator on a batch of readings: each reading inverted into an angle, the directions rebuilt.
 
-    ``per_detector``: ``"sun_epd"``, ``"sun_bpw"`` (each photodiode's Sun) and ``"earth_tps"`` -> (az, el).
+    :func:`pilsencube.estimate` with ``method="vector"`` checks the arguments and calls this; it also
+    passes ``model="thesis"`` for ``"published"``.
 
     First guesses: the Sun from every photodiode that reads it, nadir from the thermopiles with that
     Sun's heat taken out (:func:`pilsencube.scene.tps_without_sun_C`). Then, where both are known, at
@@ -97,6 +100,52 @@ def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, a
     both directions (:func:`pilsencube.scene.albedo_A`; its cap integrals tabulated at the assumed
     altitude when at least :data:`TABLE_MIN_SCENES` scenes are refined), and nadir again for that Sun; a
     scene stops once a pass moves its Sun less than :data:`TOLERANCE_RAD`.
+
+    Parameters
+    ----------
+    readings : pilsencube.Readings
+        A batch of readings of batch shape (...), PilsenCUBE's six faces.
+    model : {"thesis", "physical"}, optional
+        The forward model whose reading-vs-angle curves are inverted
+        (:func:`pilsencube.quantize.model_curves`) and which predicts the albedo and the Sun's heat.
+    altitude_km : float, km, optional
+        Altitude above the mean Earth radius the curves and the predictions assume (scalar).
+    albedo : float, optional
+        Lambertian albedo of the Earth, in [0, 1], that they assume (scalar).
+    earth_temperature_K : float, K, optional
+        The Earth's blackbody temperature that they assume (scalar).
+    passes : int, optional
+        At most this many refinements (albedo out, Sun and nadir again) per scene.
+
+    Returns
+    -------
+    pilsencube.attitude.common.Estimate
+        ``sun_az``, ``sun_el``, ``earth_az``, ``earth_el``, deg, shape (...), NaN where undetermined (no
+        face reads the Sun, as in eclipse; no thermopile sees the Earth); the Sun is the mean of the two
+        photodiodes' directions. ``per_detector``: ``"sun_epd"``, ``"sun_bpw"`` (each photodiode's Sun)
+        and ``"earth_tps"`` -> (az, el), deg, shape (...). ``method="vector"``; no codes.
+
+    References
+    ----------
+    The package's estimator, not the thesis's (Karel 2013, sec. 5.3, is :mod:`pilsencube.attitude.thesis`);
+    the thesis model's curves are Table C.1's columns and script D.4's thermopile curve.
+
+    Examples
+    --------
+    Two scenes in the physical model, each direction found within a fraction of a degree:
+
+    >>> import numpy as np
+    >>> import pilsencube as pc
+    >>> from pilsencube.attitude.vector import vector_estimate
+    >>> scene = pc.Scene(sun=pc.azel_to_vector([30.0, 120.0], [20.0, -10.0]),
+    ...                  nadir=pc.azel_to_vector([200.0, 300.0], [-40.0, 30.0]))
+    >>> est = vector_estimate(pc.simulate(scene), model="physical")
+    >>> np.round([est.sun_az, est.sun_el], 1).tolist()  # deg
+    [[30.0, 120.0], [20.0, -10.0]]
+    >>> np.round([est.earth_az, est.earth_el]).tolist()  # deg
+    [[200.0, 300.0], [-40.0, 30.0]]
+    >>> sorted(est.per_detector), est.per_detector["earth_tps"][0].shape
+    (['earth_tps', 'sun_bpw', 'sun_epd'], (2,))
     """
     assumed = {"altitude_km": altitude_km, "albedo": albedo, "earth_temperature_K": earth_temperature_K}
     curves = model_curves(model, **assumed)

@@ -175,12 +175,32 @@ def test_estimator_table_and_assumption_study():
     ml = rows[1]
     assert ml["sun"]["median"] < rows[0]["sun"]["median"] and ml["cost_x_forward"] > 0
     assert ml["sun_efficiency"] == pytest.approx(ml["sun"]["median"] / rows[2]["sun"]["median"])
+    low, high = ml["earth_efficiency_ci"]
+    assert low <= ml["earth_efficiency"] <= high
+    bound = evaluate.crlb(scene, electronics=electronics)  # given, not computed again: the same table
+    again = evaluate.estimator_table(scene, electronics, methods=("vector",), rng=np.random.default_rng(3),
+                                     bound=bound)
+    assert again[-1]["earth"]["median"] == rows[2]["earth"]["median"]
+    with pytest.raises(ValueError, match="bound"):
+        evaluate.estimator_table(evaluate.uniform_scenes(3, rng), electronics,
+                                 methods=("vector",), rng=rng, bound=bound)
     with pytest.raises(ValueError, match="rng"):
         evaluate.estimator_table(scene, electronics)
     readings = pc.simulate(scene)
     study = evaluate.assumption_study(readings, scene, "least_squares", "albedo", [0.2, 0.3])
     assert study["earth"][1] < 0.01 < study["earth"][0]  # told the truth (0.30) it is exact, told 0.2 it is not
     assert study["earth_undetermined"] == [0.0, 0.0]
+
+
+def test_median_ci_covers_the_median_as_often_as_it_says():
+    rng = np.random.default_rng(8)
+    hits = [low <= 0.0 <= high for low, high in (evaluate.median_ci(rng.normal(size=101)) for _ in range(400))]
+    assert 0.93 <= np.mean(hits) <= 0.99  # 95 % nominal (at least 95 % exactly; 400 trials)
+    low, high = evaluate.median_ci([np.nan, *range(1, 102)])
+    assert low < 51 < high and high - low < 30  # NaN left out
+    assert np.isnan(evaluate.median_ci([1.0, 2.0, 3.0])).all()  # too few for 95 %
+    with pytest.raises(ValueError, match="level"):
+        evaluate.median_ci([1.0, 2.0], level=1.5)
 
 
 def test_orbit_pipeline_timing_times_every_stage_and_gets_the_attitude():

@@ -131,6 +131,47 @@ def summary(study, body):
             "max": float(err[ok].max()), "undetermined": undetermined}
 
 
+def median_ci(values, level=0.95):
+    """Distribution-free confidence interval of a median: the order statistics the binomial law brackets.
+
+    The number of values below the true median is binomial (n, 1/2), so the interval between the
+    k-th smallest and the k-th largest value covers the median with probability at least ``level``
+    (Conover, *Practical Nonparametric Statistics*, sec. 3.2). NaNs are left out.
+
+    Parameters
+    ----------
+    values : array_like
+        Any shape; the finite values count.
+    level : float
+        Coverage, 0 < level < 1.
+
+    Returns
+    -------
+    tuple of float
+        ``(low, high)``, the values' unit; ``(nan, nan)`` for fewer than 6 finite values at 95 %
+        (no pair of order statistics covers the median that often).
+
+    Examples
+    --------
+    >>> low, high = median_ci(np.arange(1001.0))
+    >>> print(f"{low:.0f} {high:.0f}")
+    469 531
+    """
+    from scipy.stats import binom
+
+    if not 0 < level < 1:
+        raise ValueError(f"level must be between 0 and 1, got {level!r}")
+    x = np.sort(np.asarray(values, dtype=float).ravel())
+    x = x[np.isfinite(x)]
+    n = x.size
+    k = int(binom.ppf((1 - level) / 2, n, 0.5)) if n else 0  # P(B < k) <= (1 - level) / 2
+    while k > 0 and 2 * binom.cdf(k - 1, n, 0.5) > 1 - level:
+        k -= 1
+    if k < 1:
+        return (np.nan, np.nan)
+    return (float(x[k - 1]), float(x[n - k]))
+
+
 def exact_rule_azel(direction):
     """The thesis's rules of sec. 5.3.2 applied to exact (unquantised) angles: the geometry alone.
 
@@ -301,7 +342,7 @@ def _fastest(run, repeats):
 
 
 def estimator_table(scene, electronics, methods=("thesis", "onboard", "vector", "least_squares", "ml"), *,
-                    model="physical", rng=None, told=None, repeats=1):
+                    model="physical", rng=None, told=None, repeats=1, bound=None):
     """Every estimator on the same noisy readings of ``scene``, against the Cramér-Rao bound, with its cost.
 
     Parameters
@@ -321,12 +362,16 @@ def estimator_table(scene, electronics, methods=("thesis", "onboard", "vector", 
     repeats : int
         Each estimator is timed as the fastest of this many runs, the forward model of at least three
         (a shared machine's hiccups only ever add time).
+    bound : Bound, optional
+        ``crlb(scene, model=model, electronics=electronics)`` if the caller has it already (it is not
+        computed twice); ``None`` computes it.
 
     Returns
     -------
     list of dict
         One row per method: ``method``, ``sun`` and ``earth`` (:func:`summary` of each), the efficiency
-        ``sun_efficiency`` / ``earth_efficiency`` (median error / median bound), ``seconds_per_scene``
+        ``sun_efficiency`` / ``earth_efficiency`` (median error / median bound) with their 95 %
+        intervals ``sun_efficiency_ci`` / ``earth_efficiency_ci`` (:func:`median_ci`), ``seconds_per_scene``
         and ``cost_x_forward`` (per-scene time over the forward model's, both batched, same run); then a
         row ``method="bound"`` with the bound's medians. Timings exclude building cached tables.
 
@@ -350,7 +395,12 @@ def estimator_table(scene, electronics, methods=("thesis", "onboard", "vector", 
     forward /= n
     readings = ideal if electronics is None else electronics.read(ideal, rng)
     told = {"altitude_km": scene.altitude_km, "albedo": 0.30, "earth_temperature_K": 288.0} if told is None else told
-    bound = crlb(scene, model=model, electronics=electronics if electronics is not None else electronics_for(ideal))
+    if bound is None:
+        bound = crlb(scene, model=model,
+                     electronics=electronics if electronics is not None else electronics_for(ideal))
+    elif not isinstance(bound, Bound) or np.shape(bound.sun_deg) != scene.shape:
+        raise ValueError(f"bound must be the Bound of these {n} scenes (crlb(scene, ...)), got "
+                         f"{type(bound).__name__} of shape {np.shape(getattr(bound, 'sun_deg', None))}")
     lit = ~scene.eclipsed
     rows = []
     for method in methods:
@@ -364,9 +414,12 @@ def estimator_table(scene, electronics, methods=("thesis", "onboard", "vector", 
         study = {"sun_error_deg": angular_error_deg(e.sun_vector, scene.sun),
                  "earth_error_deg": angular_error_deg(e.earth_vector, scene.nadir), "eclipsed": scene.eclipsed}
         sun, earth = summary(study, "sun"), summary(study, "earth")
+        scale = {"sun": np.nanmedian(bound.sun_deg[lit]), "earth": np.nanmedian(bound.earth_deg)}
+        ci = {"sun": median_ci(study["sun_error_deg"][lit]), "earth": median_ci(study["earth_error_deg"])}
         rows.append({"method": method, "sun": sun, "earth": earth,
-                     "sun_efficiency": sun["median"] / np.nanmedian(bound.sun_deg[lit]),
-                     "earth_efficiency": earth["median"] / np.nanmedian(bound.earth_deg),
+                     "sun_efficiency": sun["median"] / scale["sun"],
+                     "earth_efficiency": earth["median"] / scale["earth"],
+                     **{f"{body}_efficiency_ci": tuple(v / scale[body] for v in ci[body]) for body in ci},
                      "seconds_per_scene": seconds, "cost_x_forward": seconds / forward})
     rows.append({"method": "bound", "sun": {"median": float(np.nanmedian(bound.sun_deg[lit]))},
                  "earth": {"median": float(np.nanmedian(bound.earth_deg))}})
@@ -406,7 +459,8 @@ def assumption_study(readings, scene, method, name, values, **fixed):
     return out
 
 
-__all__ = ["angular_error_deg", "crlb", "Bound", "estimator_table", "assumption_study", "fibonacci_sphere", "uniform_scenes", "error_study", "summary", "exact_rule_azel",
+__all__ = ["angular_error_deg", "crlb", "Bound", "estimator_table", "median_ci", "assumption_study",
+           "fibonacci_sphere", "uniform_scenes", "error_study", "summary", "exact_rule_azel",
            "exact_rule_azimuth_error_deg"]
 
 

@@ -64,8 +64,10 @@ def earth_threshold_C(model="physical", altitude_km=DEFAULT_ALTITUDE_KM, albedo=
 
     >>> from pilsencube import thesis_data as td
     >>> from pilsencube.attitude.onboard import earth_threshold_C
-    >>> f"{earth_threshold_C():.1f} deg C (physical), {earth_threshold_C('thesis'):.1f} deg C (thesis)"
-    '-108.9 deg C (physical), -233.0 deg C (thesis)'
+    >>> f"{earth_threshold_C():.1f} deg C"
+    '-108.9 deg C'
+    >>> f"{earth_threshold_C('thesis'):.1f} deg C"
+    '-233.0 deg C'
     >>> td.TVIS_EARTH_C
     -202.4
     """
@@ -126,8 +128,10 @@ def onboard_estimate(readings, model="physical", altitude_km=DEFAULT_ALTITUDE_KM
 
     >>> import pilsencube as pc
     >>> from pilsencube.attitude.onboard import onboard_estimate
-    >>> scene = pc.Scene(sun=pc.azel_to_vector(30.0, 20.0), nadir=pc.azel_to_vector(200.0, -40.0))
-    >>> est = onboard_estimate(pc.simulate(scene, model="thesis"), model="thesis")
+    >>> scene = pc.Scene(sun=pc.azel_to_vector(30.0, 20.0),
+    ...                  nadir=pc.azel_to_vector(200.0, -40.0))
+    >>> readings = pc.simulate(scene, model="thesis")
+    >>> est = onboard_estimate(readings, model="thesis")
     >>> f"Sun [{float(est.sun_az):.1f}, {float(est.sun_el):.1f}] deg"
     'Sun [34.1, 22.5] deg'
     >>> f"Earth [{float(est.earth_az):.1f}, {float(est.earth_el):.1f}] deg"

@@ -63,7 +63,10 @@ def apply_rules(lit, beta_deg):
     >>> az, el = apply_rules(lit, beta_deg)
     >>> f"az {float(az):.1f} deg, el {float(el):.1f} deg"
     'az 30.0 deg, el 50.0 deg'
-    >>> [float(x) for x in apply_rules(np.zeros(6, dtype=bool), beta_deg)]  # nothing lit: undetermined
+
+    With no face lit both are undetermined:
+
+    >>> [float(x) for x in apply_rules(np.zeros(6, dtype=bool), beta_deg)]
     [nan, nan]
     """
     el = np.where(lit[..., 4], beta_deg[..., 4], np.where(lit[..., 5], -beta_deg[..., 5], 0.0))
@@ -111,7 +114,10 @@ def azel_from_codes(codes):
     >>> az, el = azel_from_codes([5, 6, 31, 31, 9, 31])
     >>> f"az {float(az):.1f} deg, el {float(el):.1f} deg"
     'az 62.5 deg, el 47.5 deg'
-    >>> azel_from_codes(np.full((2, 3, 6), 31))[0].shape  # a batch of unused faces: NaN of the batch's shape
+
+    A batch of codes gives angles of the batch's shape (here NaN: no face used):
+
+    >>> azel_from_codes(np.full((2, 3, 6), 31))[0].shape
     (2, 3)
     """
     k = np.asarray(codes)
@@ -160,11 +166,16 @@ def thesis_codes(readings, quantizers, tvis_earth_C=td.TVIS_EARTH_C):
     >>> import pilsencube as pc
     >>> from pilsencube import thesis_data as td
     >>> from pilsencube.attitude.thesis import thesis_codes
-    >>> readings = pc.Readings(epd_A=td.D5_EPD_A, bpw_A=td.D5_BPW_A, tps_C=td.D5_TPS_C)
-    >>> codes, kind, error_deg = thesis_codes(readings, pc.quantize.quantizers_for("published"))
+    >>> readings = pc.Readings(epd_A=td.D5_EPD_A, bpw_A=td.D5_BPW_A,
+    ...                        tps_C=td.D5_TPS_C)
+    >>> quantizers = pc.quantize.quantizers_for("published")
+    >>> codes, kind, error_deg = thesis_codes(readings, quantizers)
     >>> codes["EPDsun"].tolist(), codes["TPSalbedo"].tolist()
     ([31, 4, 11, 31, 31, 5], [4, 31, 31, 31, 18, 31])
-    >>> kind.tolist()  # no face reports an error in the Sun's position
+
+    No face reports an error in the Sun's position:
+
+    >>> kind.tolist()
     [0, 0, 0, 0, 0, 0]
     """
     epd, bpw, tps = readings.epd_A, readings.bpw_A, readings.tps_C
@@ -230,12 +241,15 @@ def thesis_estimate(readings, model="published", altitude_km=DEFAULT_ALTITUDE_KM
     >>> import pilsencube as pc
     >>> from pilsencube import thesis_data as td
     >>> from pilsencube.attitude.thesis import thesis_estimate
-    >>> readings = pc.Readings(epd_A=td.D5_EPD_A, bpw_A=td.D5_BPW_A, tps_C=td.D5_TPS_C)
+    >>> readings = pc.Readings(epd_A=td.D5_EPD_A, bpw_A=td.D5_BPW_A,
+    ...                        tps_C=td.D5_TPS_C)
     >>> est = thesis_estimate(readings)
-    >>> f"Sun [{float(est.sun_az):.1f}, {float(est.sun_el):.1f}] deg, Earth el {float(est.earth_el):.1f} deg"
-    'Sun [107.5, -67.5] deg, Earth el 2.5 deg'
-    >>> td.D5_OUTPUT_DEG["AZsunEPD"], td.D5_OUTPUT_DEG["ELsunEPD"], td.D5_OUTPUT_DEG["ELalbedoEPD"]
-    (107.5, -67.5, 2.5)
+    >>> f"Sun [{float(est.sun_az):.1f}, {float(est.sun_el):.1f}] deg"
+    'Sun [107.5, -67.5] deg'
+    >>> f"Earth's elevation {float(est.earth_el):.1f} deg"
+    "Earth's elevation 2.5 deg"
+    >>> [td.D5_OUTPUT_DEG[key] for key in ("AZsunEPD", "ELsunEPD", "ELalbedoEPD")]
+    [107.5, -67.5, 2.5]
     """
     codes, kind, error_deg = thesis_codes(readings, quantizers_for(model, altitude_km, albedo, earth_temperature_K))
     per = {

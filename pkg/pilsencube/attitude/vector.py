@@ -137,15 +137,18 @@ def vector_estimate(readings, model="thesis", altitude_km=DEFAULT_ALTITUDE_KM, a
     >>> import numpy as np
     >>> import pilsencube as pc
     >>> from pilsencube.attitude.vector import vector_estimate
-    >>> scene = pc.Scene(sun=pc.azel_to_vector([30.0, 120.0], [20.0, -10.0]),
-    ...                  nadir=pc.azel_to_vector([200.0, 300.0], [-40.0, 30.0]))
-    >>> est = vector_estimate(pc.simulate(scene), model="physical")
+    >>> sun = pc.azel_to_vector([30.0, 120.0], [20.0, -10.0])
+    >>> nadir = pc.azel_to_vector([200.0, 300.0], [-40.0, 30.0])
+    >>> readings = pc.simulate(pc.Scene(sun=sun, nadir=nadir))
+    >>> est = vector_estimate(readings, model="physical")
     >>> np.round([est.sun_az, est.sun_el], 1).tolist()  # deg
     [[30.0, 120.0], [20.0, -10.0]]
     >>> np.round([est.earth_az, est.earth_el]).tolist()  # deg
     [[200.0, 300.0], [-40.0, 30.0]]
-    >>> sorted(est.per_detector), est.per_detector["earth_tps"][0].shape
-    (['earth_tps', 'sun_bpw', 'sun_epd'], (2,))
+    >>> sorted(est.per_detector)
+    ['earth_tps', 'sun_bpw', 'sun_epd']
+    >>> est.per_detector["earth_tps"][0].shape
+    (2,)
     """
     assumed = {"altitude_km": altitude_km, "albedo": albedo, "earth_temperature_K": earth_temperature_K}
     curves = model_curves(model, **assumed)

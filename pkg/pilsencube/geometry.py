@@ -53,7 +53,7 @@ def as_float_array(value, name):
     >>> as_float_array("1.5", "altitude_km")
     Traceback (most recent call last):
     ...
-    ValueError: altitude_km must be a real number or an array of them, got str '1.5'
+    ValueError: altitude_km must be a real number or an array of them, got str ...
     """
     try:
         if np.ma.isMaskedArray(value) and np.ma.is_masked(value):
@@ -289,7 +289,7 @@ def incidence_cosines(v):
     Examples
     --------
     >>> from pilsencube.geometry import incidence_cosines
-    >>> incidence_cosines([1.0, 1.0, 0.0]).round(4).tolist()  # between faces 1 and 2
+    >>> incidence_cosines([1.0, 1.0, 0.0]).round(4).tolist()  # faces 1 and 2
     [0.7071, 0.7071, -0.7071, -0.7071, 0.0, 0.0]
     """
     return as_unit_vectors(v) @ FACE_NORMALS.T
@@ -489,7 +489,8 @@ def angle_between_deg(u, v):
     Examples
     --------
     >>> from pilsencube.geometry import angle_between_deg
-    >>> angle_between_deg([1.0, 0.0, 0.0], [[1.0, 1.0, 0.0], [0.0, 0.0, 2.0]]).round(6).tolist()
+    >>> v = [[1.0, 1.0, 0.0], [0.0, 0.0, 2.0]]
+    >>> angle_between_deg([1.0, 0.0, 0.0], v).round(6).tolist()
     [45.0, 90.0]
     """
     u, v = as_float_array(u, "u"), as_float_array(v, "v")

@@ -142,7 +142,8 @@ def time_range(start, duration_s, step_s):
     --------
     >>> import numpy as np
     >>> from pilsencube.orbit import time_range
-    >>> times = time_range(np.datetime64("2026-06-21T12:00"), 60.0, 20.0)  # a minute, every 20 s
+    >>> start = np.datetime64("2026-06-21T12:00")
+    >>> times = time_range(start, 60.0, 20.0)  # a minute, every 20 s
     >>> [str(t)[11:19] for t in times]
     ['12:00:00', '12:00:20', '12:00:40']
     """
@@ -188,7 +189,8 @@ def seconds_since(t, epoch):
     --------
     >>> import numpy as np
     >>> from pilsencube.orbit import seconds_since
-    >>> float(seconds_since(np.datetime64("2026-06-21T12:01:30"), np.datetime64("2026-06-21T12:00")))
+    >>> t = np.datetime64("2026-06-21T12:01:30")
+    >>> float(seconds_since(t, np.datetime64("2026-06-21T12:00")))
     90.0
     """
     times, start = as_times(t), as_times(epoch)
@@ -223,7 +225,8 @@ def julian_date_utc(t):
     --------
     >>> import numpy as np
     >>> from pilsencube.orbit import julian_date_utc
-    >>> julian_date_utc(np.array(["2000-01-01T12:00", "2026-06-21T00:00"], "datetime64[s]")).tolist()
+    >>> t = np.array(["2000-01-01T12:00", "2026-06-21T00:00"], "datetime64[s]")
+    >>> julian_date_utc(t).tolist()
     [2451545.0, 2461212.5]
     """
     return 2451545.0 + seconds_since(t, _J2000_UTC) / 86400.0
@@ -331,8 +334,8 @@ class CircularOrbit:
     >>> import numpy as np
     >>> from pilsencube.orbit import CircularOrbit
     >>> orbit = CircularOrbit(600.0, 97.8, 67.5, np.datetime64("2026-06-21T12:00"))
-    >>> f"{orbit.period_s / 60:.2f} min, {orbit.radius_m / 1e3:.0f} km from the Earth's centre"
-    "96.54 min, 6971 km from the Earth's centre"
+    >>> f"{orbit.period_s / 60:.2f} min, radius {orbit.radius_m / 1e3:.0f} km"
+    '96.54 min, radius 6971 km'
     """
 
     altitude_km: float
@@ -396,9 +399,12 @@ class CircularOrbit:
         >>> import numpy as np
         >>> from pilsencube.orbit import CircularOrbit, time_range
         >>> start = np.datetime64("2026-06-21T12:00")
-        >>> r, v = CircularOrbit(600.0, 97.8, 67.5, start).state(time_range(start, 60.0, 20.0))
-        >>> r.shape, np.round(np.linalg.norm(r, axis=-1) / 1e3).tolist(), f"{np.linalg.norm(v[0]):.1f} m/s"
-        ((3, 3), [6971.0, 6971.0, 6971.0], '7561.7 m/s')
+        >>> orbit = CircularOrbit(600.0, 97.8, 67.5, start)
+        >>> r, v = orbit.state(time_range(start, 60.0, 20.0))
+        >>> r.shape, np.round(np.linalg.norm(r, axis=-1) / 1e3).tolist()
+        ((3, 3), [6971.0, 6971.0, 6971.0])
+        >>> f"{np.linalg.norm(v[0]):.1f} m/s"
+        '7561.7 m/s'
         """
         u = np.radians(self.latitude_argument_deg) + self.mean_motion_rad_s * seconds_since(t, self.epoch)
         i, raan = np.radians(self.inclination_deg), np.radians(self.raan_deg)
@@ -453,8 +459,11 @@ class TLEOrbit:
     >>> import math
     >>> from pilsencube.orbit import EXAMPLE_TLE, TLEOrbit
     >>> orbit = TLEOrbit(*EXAMPLE_TLE)
-    >>> str(orbit.epoch)[:19], f"{orbit.satrec.no_kozai * 1440 / (2 * math.pi):.3f} rev/day"  # rad/min -> rev/day
-    ('2026-06-21T12:00:00', '14.893 rev/day')
+    >>> str(orbit.epoch)[:19]
+    '2026-06-21T12:00:00'
+    >>> rev_per_day = orbit.satrec.no_kozai * 1440 / (2 * math.pi)  # from rad/min
+    >>> f"{rev_per_day:.3f} rev/day"
+    '14.893 rev/day'
     """
 
     line1: str
@@ -574,8 +583,10 @@ class TLEOrbit:
         >>> from pilsencube.orbit import example_orbit
         >>> orbit = example_orbit()
         >>> r, v = orbit.state(orbit.epoch)
-        >>> r.shape, f"{np.linalg.norm(r) / 1e3 - 6371:.1f} km up, {np.linalg.norm(v):.0f} m/s"
-        ((3,), '610.2 km up, 7558 m/s')
+        >>> r.shape, f"{np.linalg.norm(r) / 1e3 - 6371:.1f} km up"
+        ((3,), '610.2 km up')
+        >>> f"{np.linalg.norm(v):.0f} m/s"
+        '7558 m/s'
         """
         times = as_times(t)
         if times.size == 0:
@@ -654,7 +665,7 @@ def tle_checksum(line):
     Examples
     --------
     >>> from pilsencube.orbit import EXAMPLE_TLE, tle_checksum
-    >>> [tle_checksum(line) for line in EXAMPLE_TLE], [line[68] for line in EXAMPLE_TLE]
+    >>> [tle_checksum(line) for line in EXAMPLE_TLE], [s[68] for s in EXAMPLE_TLE]
     ([1, 2], ['1', '2'])
     """
     return sum(int(c) if c.isdigit() else c == "-" for c in line[:68]) % 10
@@ -689,7 +700,7 @@ def check_tle(line1, line2):
     >>> check_tle(EXAMPLE_TLE[0][:-1] + "2", EXAMPLE_TLE[1])
     Traceback (most recent call last):
     ...
-    ValueError: line1 fails its checksum (last digit '2', expected 1): a digit is wrong
+    ValueError: line1 fails its checksum (last digit '2', expected 1): ...
     """
     for number, line in ((1, line1), (2, line2)):
         if not isinstance(line, str):
@@ -791,7 +802,7 @@ def altitude_km(orbit, t):
     >>> start = np.datetime64("2026-06-21T12:00")
     >>> float(altitude_km(CircularOrbit(600.0, 97.8, 67.5, start), start))
     600.0
-    >>> f"{float(altitude_km(example_orbit(), start)):.1f} km"  # SGP4's orbit is not quite circular
+    >>> f"{float(altitude_km(example_orbit(), start)):.1f} km"  # SGP4: not circular
     '610.2 km'
     """
     r, _ = orbit.state(t)
@@ -824,7 +835,7 @@ def ground_track(orbit, t):
     >>> from pilsencube.orbit import example_orbit, ground_track, time_range
     >>> orbit = example_orbit()
     >>> lat, lon = ground_track(orbit, time_range(orbit.epoch, 60.0, 20.0))
-    >>> np.round(lat, 1).tolist(), np.round(lon, 1).tolist()  # crossing the equator northbound, mid-Atlantic
+    >>> np.round(lat, 1).tolist(), np.round(lon, 1).tolist()  # over the Atlantic
     ([-0.1, 1.1, 2.3], [-22.2, -22.4, -22.7])
     """
     from skyfield.api import wgs84  # noqa: PLC0415 (third-party, see _timescale)
@@ -989,7 +1000,7 @@ def beta_angle_deg(orbit, t):
     >>> import numpy as np
     >>> from pilsencube.orbit import beta_angle_deg, example_orbit
     >>> orbit = example_orbit()
-    >>> f"{float(beta_angle_deg(orbit, orbit.epoch)):.1f} deg"  # a 10:30 orbit at the solstice
+    >>> f"{float(beta_angle_deg(orbit, orbit.epoch)):.1f} deg"  # 10:30, solstice
     '-23.8 deg'
     """
     r, v = orbit.state(t)
@@ -1130,7 +1141,7 @@ def eclipse_fraction(altitude_km, beta_deg, shadow="cylindrical", method="analyt
     >>> from pilsencube.orbit import eclipse_fraction
     >>> [round(float(f), 3) for f in eclipse_fraction(600.0, [0.0, 30.0, 70.0])]
     [0.367, 0.345, 0.0]
-    >>> float(eclipse_fraction(600.0, 0.0, method="sampled", samples=1000))  # resolution 1/1000
+    >>> float(eclipse_fraction(600.0, 0.0, method="sampled", samples=1000))
     0.367
     """
     if shadow not in SHADOWS:
@@ -1232,7 +1243,7 @@ class RigidBodyMotion:
     >>> import numpy as np
     >>> from pilsencube.orbit import rigid_body_motion, time_range
     >>> t = time_range(np.datetime64("2026-06-21T12:00"), 600.0, 60.0)
-    >>> motion = rigid_body_motion(t, [0.0, 0.0, 0.1])  # spinning about +Z at 0.1 rad/s
+    >>> motion = rigid_body_motion(t, [0.0, 0.0, 0.1])  # about +Z, 0.1 rad/s
     >>> len(motion.rotation), f"{motion.energy_J[0] * 1e6:.3f} uJ"
     (10, '8.333 uJ')
     """
@@ -1429,7 +1440,8 @@ def nadir_pointing(orbit, t):
     >>> t = time_range(start, 60.0, 20.0)
     >>> rotation = nadir_pointing(orbit, t)
     >>> r, _ = orbit.state(t)
-    >>> len(rotation), bool(np.allclose(rotation.apply([0.0, 0.0, -1.0]), -r / 6971e3))  # -Z at nadir
+    >>> minus_z = rotation.apply([0.0, 0.0, -1.0])
+    >>> len(rotation), bool(np.allclose(minus_z, -r / 6971e3))  # -Z at nadir
     (3, True)
     """
     r, v = orbit.state(t)
@@ -1458,12 +1470,14 @@ def sun_pointing(orbit, t):
     Examples
     --------
     >>> import numpy as np
-    >>> from pilsencube.orbit import CircularOrbit, reference_vectors, sun_pointing, time_range
+    >>> from pilsencube.orbit import CircularOrbit, reference_vectors
+    >>> from pilsencube.orbit import sun_pointing, time_range
     >>> start = np.datetime64("2026-06-21T12:00")
     >>> orbit = CircularOrbit(600.0, 97.8, 67.5, start)
     >>> t = time_range(start, 60.0, 20.0)
     >>> sun, _ = reference_vectors(orbit, t)
-    >>> bool(np.allclose(sun_pointing(orbit, t).apply([1.0, 0.0, 0.0]), sun))  # face 1 at the Sun
+    >>> face_1 = sun_pointing(orbit, t).apply([1.0, 0.0, 0.0])
+    >>> bool(np.allclose(face_1, sun))  # face 1 at the Sun
     True
     """
     r, _ = orbit.state(t)
@@ -1539,7 +1553,8 @@ def reference_vectors(orbit, t):
     >>> import numpy as np
     >>> from pilsencube.orbit import CircularOrbit, reference_vectors
     >>> start = np.datetime64("2026-06-21T12:00")
-    >>> sun, nadir = reference_vectors(CircularOrbit(600.0, 97.8, 67.5, start), start)
+    >>> orbit = CircularOrbit(600.0, 97.8, 67.5, start)
+    >>> sun, nadir = reference_vectors(orbit, start)
     >>> sun.shape, f"Sun {np.degrees(np.arccos(sun @ nadir)):.1f} deg from nadir"
     ((3,), 'Sun 148.1 deg from nadir')
     """
@@ -1586,12 +1601,15 @@ def body_scenes(orbit, attitude, t, albedo=EARTH_ALBEDO, earth_temperature_K=EAR
     A nadir-pointing cube sees the Earth straight below its face 6 (-Z) all along:
 
     >>> import numpy as np
-    >>> from pilsencube.orbit import CircularOrbit, body_scenes, nadir_pointing, time_range
+    >>> from pilsencube.orbit import CircularOrbit, body_scenes
+    >>> from pilsencube.orbit import nadir_pointing, time_range
     >>> start = np.datetime64("2026-06-21T12:00")
     >>> orbit = CircularOrbit(600.0, 97.8, 67.5, start)
     >>> scenes = body_scenes(orbit, nadir_pointing, time_range(start, 60.0, 20.0))
-    >>> scenes.sun.shape, (np.round(scenes.nadir, 6) + 0.0).tolist()[0], scenes.altitude_km.tolist()
-    ((3, 3), [0.0, 0.0, -1.0], [600.0, 600.0, 600.0])
+    >>> scenes.sun.shape, (np.round(scenes.nadir, 6) + 0.0).tolist()[0]
+    ((3, 3), [0.0, 0.0, -1.0])
+    >>> scenes.altitude_km.tolist()
+    [600.0, 600.0, 600.0]
     """
     times = as_times(t).reshape(-1)
     rotation = attitude(orbit, times) if callable(attitude) else attitude
@@ -1707,10 +1725,16 @@ def full_attitude(sun_body, nadir_body, sun_ref, nadir_ref, sun_sigma_deg=None, 
     >>> sun, nadir = np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, -1.0])
     >>> measured_nadir = Rotation.from_euler("y", 1.0, degrees=True).apply(nadir)
     >>> equal = full_attitude(sun, measured_nadir, sun, nadir)
-    >>> weighted = full_attitude(sun, measured_nadir, sun, nadir, sun_sigma_deg=0.1, nadir_sigma_deg=1.0)
-    >>> [float(np.round(attitude_error_deg(r, Rotation.identity())[1], 4)) for r in (equal, weighted)]
+    >>> weighted = full_attitude(sun, measured_nadir, sun, nadir,
+    ...                          sun_sigma_deg=0.1, nadir_sigma_deg=1.0)
+    >>> truth = Rotation.identity()
+    >>> errors = [attitude_error_deg(r, truth) for r in (equal, weighted)]
+    >>> [round(float(e[1]), 4) for e in errors]  # about body Y, deg
     [-0.5, -0.0099]
-    >>> full_attitude(sun, sun, sun, nadir).as_quat().tolist()  # Sun parallel to nadir: undetermined
+
+    With the Sun parallel to nadir the attitude is undetermined:
+
+    >>> full_attitude(sun, sun, sun, nadir).as_quat().tolist()
     [nan, nan, nan, nan]
     """
     (sb, nb, sr, nr), valid, shape = _inputs(sun_body, nadir_body, sun_ref, nadir_ref)
@@ -1808,8 +1832,10 @@ def triad(sun_body, nadir_body, sun_ref, nadir_ref, primary="sun"):
     >>> from pilsencube.orbit import attitude_error_deg, triad
     >>> sun, nadir = np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, -1.0])
     >>> measured_nadir = Rotation.from_euler("y", 1.0, degrees=True).apply(nadir)
-    >>> [float(np.round(attitude_error_deg(triad(sun, measured_nadir, sun, nadir, primary=p),
-    ...                                    Rotation.identity())[1], 4) + 0.0) for p in ("sun", "nadir")]
+    >>> primaries = ("sun", "nadir")
+    >>> fits = [triad(sun, measured_nadir, sun, nadir, p) for p in primaries]
+    >>> errors = [attitude_error_deg(r, Rotation.identity()) for r in fits]
+    >>> [round(float(e[1]), 4) + 0.0 for e in errors]  # about body Y, deg
     [0.0, -1.0]
     """
     if primary not in ("sun", "nadir"):
@@ -1865,7 +1891,7 @@ def attitude_covariance_rad2(sun_ref, nadir_ref, sun_sigma_deg, nadir_sigma_deg)
     >>> import numpy as np
     >>> from pilsencube.orbit import attitude_covariance_rad2
     >>> p = attitude_covariance_rad2([1.0, 0.0, 0.0], [0.0, 0.0, -1.0], 0.1, 1.0)
-    >>> p.shape, np.round(np.degrees(np.sqrt(np.diag(p))), 4).tolist()  # 1-sigma per axis, deg
+    >>> p.shape, np.round(np.degrees(np.sqrt(np.diag(p))), 4).tolist()  # deg
     ((3, 3), [1.0, 0.0995, 0.1])
     """
     vectors = [_unit_or_nan(v, name) for v, name in ((sun_ref, "sun_ref"), (nadir_ref, "nadir_ref"))]
@@ -1908,7 +1934,7 @@ def attitude_error_deg(estimated, true):
     >>> import numpy as np
     >>> from scipy.spatial.transform import Rotation
     >>> from pilsencube.orbit import attitude_error_deg
-    >>> estimated = Rotation.from_rotvec([[0.0, 0.0, 0.01], [0.02, 0.0, 0.0]])  # rad
+    >>> estimated = Rotation.from_rotvec([[0.0, 0.0, 0.01], [0.02, 0.0, 0.0]])
     >>> np.round(attitude_error_deg(estimated, Rotation.identity()), 3).tolist()
     [[0.0, 0.0, 0.573], [1.146, 0.0, 0.0]]
     """

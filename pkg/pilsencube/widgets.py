@@ -50,10 +50,10 @@ def body_scene(sun_az_deg, sun_el_deg, yaw_deg, pitch_deg, roll_deg, altitude_km
     Examples
     --------
     >>> from pilsencube.widgets import body_scene
-    >>> scene, rotation = body_scene(30.0, 20.0, 0.0, 0.0, 0.0, 600.0)  # the cube unrotated
+    >>> scene, rotation = body_scene(30.0, 20.0, 0.0, 0.0, 0.0, 600.0)  # unrotated
     >>> scene.sun.round(3).tolist(), scene.nadir.tolist(), float(scene.altitude_km)
     ([0.814, 0.47, 0.342], [0.0, 0.0, -1.0], 600.0)
-    >>> body_scene([0.0, 90.0], 0.0, 0.0, 0.0, 0.0, 600.0)[0].sun.shape  # two settings at once
+    >>> body_scene([0.0, 90.0], 0.0, 0.0, 0.0, 0.0, 600.0)[0].sun.shape  # two
     (2, 3)
     """
     sun, nadir, rotation = body_vectors(sun_az_deg, sun_el_deg, yaw_deg, pitch_deg, roll_deg)
@@ -103,9 +103,10 @@ class CubeExplorer:
     >>> import matplotlib.pyplot as plt
     >>> from pilsencube.geometry import angle_between_deg
     >>> from pilsencube.widgets import CubeExplorer
-    >>> explorer = CubeExplorer(model="thesis", sun_az_deg=0.0, sun_el_deg=0.0, yaw_deg=0.0, pitch_deg=0.0,
-    ...                         roll_deg=0.0)
-    >>> f"Sun error {float(angle_between_deg(explorer.estimate.sun_vector, explorer.scene.sun)):.1f} deg"
+    >>> explorer = CubeExplorer(model="thesis", sun_az_deg=0.0, sun_el_deg=0.0,
+    ...                         yaw_deg=0.0, pitch_deg=0.0, roll_deg=0.0)
+    >>> error = angle_between_deg(explorer.estimate.sun_vector, explorer.scene.sun)
+    >>> f"Sun error {float(error):.1f} deg"
     'Sun error 0.0 deg'
     >>> len(explorer.figure.axes)  # the cube, the code table, three bar charts
     5
@@ -176,7 +177,7 @@ class CubeExplorer:
         >>> import matplotlib.pyplot as plt
         >>> from pilsencube.widgets import CubeExplorer
         >>> explorer = CubeExplorer(model="thesis")
-        >>> explorer.controls["altitude_km"].value = 1000.0  # the callback recomputes and redraws
+        >>> explorer.controls["altitude_km"].value = 1000.0  # recomputes, redraws
         >>> explorer.compute()  # the same, without the drawing
         >>> float(explorer.scene.altitude_km), explorer.readings.tps_C.shape
         (1000.0, (6,))
@@ -401,8 +402,9 @@ def explorer_experiment(explorer, **values):
     --------
     >>> import matplotlib.pyplot as plt
     >>> from pilsencube.widgets import CubeExplorer, explorer_experiment
-    >>> explorer = CubeExplorer(model="thesis", sun_el_deg=0.0, yaw_deg=0.0, pitch_deg=0.0, roll_deg=0.0)
-    >>> row = explorer_experiment(explorer, sun_az_deg=0.0)  # the Sun in front of face 1
+    >>> explorer = CubeExplorer(model="thesis", sun_el_deg=0.0, yaw_deg=0.0,
+    ...                         pitch_deg=0.0, roll_deg=0.0)
+    >>> row = explorer_experiment(explorer, sun_az_deg=0.0)  # in front of face 1
     >>> row["Sun [az, el]"], row["Sun error (°)"], row["Earth error (°)"]
     ('[0, 0]', 0.0, 0.0)
     >>> plt.close(explorer.figure)
@@ -450,7 +452,8 @@ def explorer_latency_ms(changes=40, **values):
 
     >>> from pilsencube.widgets import explorer_latency_ms
     >>> times = explorer_latency_ms(changes=1, model="thesis")
-    >>> times["change_ms"].shape, bool(times["compute_ms"][0] < times["change_ms"][0])
+    >>> change, compute = times["change_ms"], times["compute_ms"]
+    >>> change.shape, bool(compute[0] < change[0])
     ((1,), True)
     """
     import time

@@ -93,8 +93,10 @@ def explorer_html(compact=False, models=None, **initial_values):
 
     >>> from pilsencube.web import explorer_html
     >>> fragment = explorer_html(compact=True, sun_az_deg=45.0)
-    >>> fragment.startswith("<div"), fragment.count("data-pilsencube-explorer"), len(fragment) < 200_000
-    (True, 1, True)
+    >>> fragment.startswith("<div"), fragment.count("data-pilsencube-explorer")
+    (True, 1)
+    >>> len(fragment) < 200_000  # characters
+    True
     >>> explorer_html(compact=True, sun_el_deg=95.0)
     Traceback (most recent call last):
     ...

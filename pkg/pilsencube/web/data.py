@@ -106,8 +106,10 @@ def face_geometry(theta_deg, psi_deg, phi_deg):
     >>> import numpy as np
     >>> from pilsencube.web.data import face_geometry
     >>> sun, nadir = face_geometry(30.0, 90.0, 0.0)
-    >>> f"face 1 {np.degrees(np.arccos(nadir[0])):.1f} deg from nadir, Sun {np.degrees(np.arccos(sun @ nadir)):.1f}"
-    'face 1 30.0 deg from nadir, Sun 90.0'
+    >>> f"face 1 {np.degrees(np.arccos(nadir[0])):.1f} deg from nadir"
+    'face 1 30.0 deg from nadir'
+    >>> f"Sun {np.degrees(np.arccos(sun @ nadir)):.1f} deg from nadir"
+    'Sun 90.0 deg from nadir'
     >>> face_geometry([0.0, 30.0, 60.0], 90.0, 0.0)[0].shape
     (3, 3)
     """
@@ -168,10 +170,11 @@ def albedo_kernel_table(n_rho, n_u, n_psi, n_phi, n_harmonics):
 
     >>> import numpy as np
     >>> from pilsencube.web.data import albedo_kernel_table
-    >>> rho, coefficients = albedo_kernel_table(n_rho=2, n_u=3, n_psi=3, n_phi=3, n_harmonics=2)
+    >>> grid = dict(n_rho=2, n_u=3, n_psi=3, n_phi=3, n_harmonics=2)
+    >>> rho, coefficients = albedo_kernel_table(**grid)
     >>> np.round(rho, 2).tolist(), coefficients.shape
     ([49.56, 75.83], (3, 2, 3, 3, 2))
-    >>> np.round(coefficients[:, 1, 0, 2, :], 3).tolist()  # 200 km, per detector: [k = 0, k = 1], sr
+    >>> np.round(coefficients[:, 1, 0, 2, :], 3).tolist()  # sr, at 200 km
     [[2.378, 0.0], [2.675, 0.0], [1.596, 0.0]]
     """
     rho = _rho_nodes(n_rho)
@@ -304,7 +307,7 @@ def physical_data():
 
     >>> from pilsencube.web.data import KERNEL_GRID
     >>> g = KERNEL_GRID
-    >>> (3, g["n_rho"], g["n_u"], g["n_psi"], g["n_harmonics"])  # physical_data()["albedo_kernel"]["int16"]["shape"]
+    >>> (3, g["n_rho"], g["n_u"], g["n_psi"], g["n_harmonics"])
     (3, 5, 41, 37, 4)
     """
     grid = KERNEL_GRID

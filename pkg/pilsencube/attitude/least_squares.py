@@ -3,8 +3,11 @@
 Starting from the vector estimate, Levenberg-Marquardt adjusts the four angles (azimuth and elevation
 of the Sun and of nadir) to minimise the squared differences between the readings and the forward
 model's prediction, each reading weighted by a tolerance of 2 % of itself plus a small floor (photodiodes)
-or 1 deg C (TPS). The Jacobian comes from forward differences, all five evaluations of a step in one batched
-``simulate`` call.
+or 1 deg C (TPS). The Jacobian comes from forward differences, its four evaluations in one batched
+``simulate`` call, taken again only after an accepted step; each scene stops once its steps are negligible,
+and only scenes the start leaves unexplained try the cube's corners. Cost: about 110-150 forward-model
+evaluations a scene on ideal readings, some 360 behind the proposed circuit (about 2-6 ms a scene on
+one core; it was 730 evaluations, 18 ms, with every start fitted to the end).
 
 Undetermined in, NaN out: the Sun where no photodiode sees light or the fitted Sun is behind the Earth's
 disk; the Earth where the six thermopiles read the same (no direction in them). ``Estimate.consistent``

@@ -419,7 +419,8 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
         reject_faults = tolerances is not None
     one_kind = _one_kind_starts(readings, model, assumed, model_curves(model, **assumed)) if reject_faults else None
     for _ in range(MAX_FAULTY if reject_faults else 0):
-        bad = np.flatnonzero(fit["cost"] > fit["limit"])
+        excess = fit["cost"] - fit["limit"]
+        bad = np.flatnonzero(excess > 0)
         if bad.size == 0:
             break
         # Candidates: the two channels with the largest normalised residuals after the fit, and the channel
@@ -452,8 +453,7 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
         for seen in suns + [robust]:
             far = np.abs(observed[bad] - likelihood.predicted_measured(seen, model, electronics, sensors=told))
             candidates.append((np.argmax(np.where(removed[bad], -np.inf, far / np.sqrt(spread)), axis=-1), seen))
-        m = bad.size
-        best = {"excess": np.full(m, np.inf), "left_out": removed[bad].copy(), "rest": [fit[k][bad].copy() for k in
+        best = {"excess": excess[bad].copy(), "left_out": removed[bad].copy(), "rest": [fit[k][bad].copy() for k in
                 ("cost", "limit", "sun_sigma", "earth_sigma")], "scene": {k: fit[k][bad].copy() for k in
                 ("sun", "nadir", "albedo", "earth_temperature_K")}}
         for number, (candidate, origin) in enumerate(candidates):
@@ -480,9 +480,10 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
                 again = likelihood.consider_whitening(sigma[bad[rows]], derivatives, tolerances, told, left_out)
                 scene, *rest = _group_fit(scene, observed[bad[rows]], again, model, electronics, free, iterations,
                                           True, sensors=told, dropped=left_out.sum(axis=-1))
-            better = rest[0] - rest[1] < best["excess"][rows]
+            trial_excess = rest[0] - rest[1]
+            better = trial_excess < best["excess"][rows]
             chosen = rows[better]
-            best["excess"][chosen] = (rest[0] - rest[1])[better]
+            best["excess"][chosen] = trial_excess[better]
             best["left_out"][chosen] = left_out[better]
             for store, value in zip(best["rest"], rest):
                 store[chosen] = value[better]

@@ -247,3 +247,16 @@ def test_consider_whitening_whitens():
     predicted = likelihood.predicted_measured(scenes, "physical", electronics)
     bright = predicted[:, 6:12] > 1e-5
     assert np.allclose(derivatives["scale"][:, 6:12][bright], predicted[:, 6:12][bright], rtol=1e-3)
+
+
+def test_the_bound_without_a_channel_is_never_tighter():
+    few = evaluate.uniform_scenes(40, np.random.default_rng(6))
+    full = evaluate.crlb(few)
+    assert np.array_equal(evaluate.crlb(few, without=[]).sun_deg, full.sun_deg, equal_nan=True)
+    lit = np.isfinite(full.sun_deg)
+    less = evaluate.crlb(few, without=[6, 7])  # the BPWs of faces 1 and 2
+    assert np.all(less.sun_deg[lit] >= full.sun_deg[lit] * (1 - 1e-9))
+    assert np.any(less.sun_deg[lit] > 1.01 * full.sun_deg[lit])
+    mask = np.zeros((40, 18), dtype=bool)
+    mask[:, [6, 7]] = True
+    assert np.allclose(evaluate.crlb(few, without=mask).sun_deg, less.sun_deg, equal_nan=True)

@@ -70,6 +70,9 @@ def test_docstrings_hold_no_bare_substitution(module):
         source = ROOT / "pkg" / Path(*module.split(".")) / "__init__.py"
     comments = re.findall(r"^\s*#:(.*)$", source.read_text(), flags=re.M)  # autodoc shows these too
     texts += [("#: comment", c) for c in comments]
-    bad = [(name, m.group(0)) for name, text in texts for m in SUBSTITUTION.finditer(re.sub(r"``.*?``", "", text,
-                                                                                             flags=re.S))]
+    def prose(text):  # without literals and doctest blocks (a ">>>" line and its output, up to a blank line)
+        text = re.sub(r"^\s*>>>.*?(?=^\s*$|\Z)", "", text, flags=re.S | re.M)
+        return re.sub(r"``.*?``", "", text, flags=re.S)
+
+    bad = [(name, m.group(0)) for name, text in texts for m in SUBSTITUTION.finditer(prose(text))]
     assert not bad, f"{module}: bare |...| (write ``|x|``): {bad[:5]}"

@@ -1603,7 +1603,7 @@ def rule_azimuth_error_map(step_deg=2.0, ax=None):
     >>> from pilsencube import plotting
     >>> fig = plotting.rule_azimuth_error_map(step_deg=10.0)
     >>> len(fig.axes), fig.axes[1].get_ylabel()  # the map and its colour bar
-    (2, '``|azimuth error|`` (°)')
+    (2, '|azimuth error| (°)')
     >>> plt.close(fig)
     """
     grid_az, grid_el = np.meshgrid(np.arange(0.0, 360.0, step_deg), np.arange(-88.0, 89.0, step_deg))
@@ -1612,7 +1612,7 @@ def rule_azimuth_error_map(step_deg=2.0, ax=None):
     # Rasterised, cells without edges: as SVG vector cells the mesh showed grey seams between them.
     mesh = ax.pcolormesh(grid_az, grid_el, np.abs(az_err), cmap="magma", shading="auto", edgecolors="none",
                          linewidth=0, antialiased=False, rasterized=True)
-    fig.colorbar(mesh, ax=ax, label="``|azimuth error|`` (°)")
+    fig.colorbar(mesh, ax=ax, label="|azimuth error| (°)")
     ax.set_xticks(range(0, 361, 90))
     ax.set_yticks(range(-90, 91, 45))
     ax.set_xlabel("azimuth (°)")

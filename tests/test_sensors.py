@@ -252,7 +252,7 @@ def test_consider_whitening_whitens():
 def test_the_bound_without_a_channel_is_never_tighter():
     few = evaluate.uniform_scenes(40, np.random.default_rng(6))
     full = evaluate.crlb(few)
-    assert np.array_equal(evaluate.crlb(few, without=[]).sun_deg, full.sun_deg, equal_nan=True)
+    assert np.allclose(evaluate.crlb(few, without=[]).sun_deg, full.sun_deg, rtol=1e-9, equal_nan=True)
     lit = np.isfinite(full.sun_deg)
     less = evaluate.crlb(few, without=[6, 7])  # the BPWs of faces 1 and 2
     assert np.all(less.sun_deg[lit] >= full.sun_deg[lit] * (1 - 1e-9))

@@ -3,8 +3,8 @@
 Values from :mod:`scipy.constants` where it has them (CODATA); the rest are cited in their
 comments. Each name ends in its unit.
 
-Examples
---------
+For example, the two solar constants and the solid angle of the Sun's disk:
+
 >>> import pilsencube as pc
 >>> c = pc.constants
 >>> f"{c.SOLAR_CONSTANT_W_M2:.0f} W/m^2 (thesis: {c.SOLAR_CONSTANT_THESIS_W_M2:.0f} W/m^2)"

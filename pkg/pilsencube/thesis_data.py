@@ -6,8 +6,8 @@ comment names where it is printed (table, equation, script or section, and the l
 ``karel-2013-thesis.txt``); SI units unless its name says otherwise. Every array is read-only, every
 dict a read-only mapping.
 
-Examples
---------
+For example, a Table C.1 value, and the arrays are read-only:
+
 >>> import pilsencube as pc
 >>> td = pc.thesis_data
 >>> f"EPD Sun at 0 deg: {td.C1_CURRENT_A['EPD', 'sun'][0] * 1e6:.2f} uA"

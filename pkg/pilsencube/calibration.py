@@ -192,7 +192,7 @@ def _apply(sensors, columns, values):
     return sensors.moved(normal_tilt_rad=tilt, scale=scale, offset=offset)
 
 
-def calibrate(readings, electronics=None, tolerances=None, altitude_km=600.0, sensors=None, iterations=8,
+def calibrate(readings, electronics=None, tolerances=None, altitude_km=600.0, sensors=None, iterations=6,
               start=None, model="physical"):
     """Every channel's scale, offset and normal, jointly with each sample's scene, from a batch of readings.
 

@@ -26,6 +26,7 @@ parts:
           - file: book/api/attitude-onboard
           - file: book/api/attitude-thesis
           - file: book/api/attitude-vector
+          - file: book/api/calibration
           - file: book/api/cli
           - file: book/api/constants
           - file: book/api/detectors
@@ -42,6 +43,7 @@ parts:
           - file: book/api/quantize
           - file: book/api/reproduce
           - file: book/api/scene
+          - file: book/api/sensors
           - file: book/api/spectra
           - file: book/api/thesis_data
           - file: book/api/web

@@ -273,14 +273,16 @@ def _group_fit(start, observed, sigma, model, electronics, free, iterations, cor
         improved = choice > 0
         pick = (choice - 1) * retry.size + np.arange(retry.size)
         rows, picked = retry[improved], pick[improved]
-        scene = Scene._trusted(**{name: _put(getattr(scene, name), rows, getattr(fitted, name)[picked]) for name in _FIELDS})
+        scene = Scene._trusted(**{name: _put(getattr(scene, name), rows, getattr(fitted, name)[picked])
+                                  for name in _FIELDS})
         cost, jac = _put(cost, rows, fitted_cost[picked]), _put(jac, rows, fitted_jac[picked])
         base = _put(base, rows, fitted_base[picked])
     # The uncertainty as the Cramér-Rao bound has it: the Jacobian and the noise at the fit.
     if uncertain is not None:  # the held unknowns' columns differenced at the fit, the others kept
         held = [p for p in uncertain if p not in free]
         extra = _forward_jacobian(scene, base, model, electronics, held, sensors)
-        jac = np.stack([jac[..., free.index(p)] if p in free else extra[..., held.index(p)] for p in uncertain], axis=-1)
+        jac = np.stack([jac[..., free.index(p)] if p in free else extra[..., held.index(p)] for p in uncertain],
+                       axis=-1)
         free = uncertain
     if sigma.ndim == 3:  # a whitening matrix: the information of the whitened readings
         cov = likelihood.fisher_covariance(sigma @ jac, np.ones(observed.shape))
@@ -302,7 +304,8 @@ def _apart(v, fixed, angle_rad):
     cos_now = np.sum(v * fixed, axis=-1, keepdims=True)
     across = v - cos_now * fixed
     norm = np.linalg.norm(across, axis=-1, keepdims=True)
-    across = np.where(norm > 1e-12, across / np.where(norm > 1e-12, norm, 1.0), likelihood.tangent_basis(fixed)[..., 0, :])
+    across = np.where(norm > 1e-12, across / np.where(norm > 1e-12, norm, 1.0),
+                      likelihood.tangent_basis(fixed)[..., 0, :])
     turned = np.cos(angle_rad) * fixed + np.sin(angle_rad) * across
     return np.where(cos_now > np.cos(angle_rad), turned, v)
 
@@ -524,7 +527,7 @@ def _diagonal_weights(sigma, removed):
     return np.where(removed[..., None, :], 0.0, np.eye(sigma.shape[-1]) / sigma[..., None, :])
 
 
-#: Directions of nadir :func:`_robust_nadir` tries, and the cap on each squared normalised residual.
+#: Directions of nadir ``_robust_nadir`` tries, and the cap on each squared normalised residual.
 ROBUST_NADIRS = 96
 ROBUST_CAP = 100.0
 

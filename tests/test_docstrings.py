@@ -23,6 +23,7 @@ COMPLETE: set[str] = {
     "pilsencube.detectors",
     "pilsencube.earth",
     "pilsencube.geometry",
+    "pilsencube.likelihood",
     "pilsencube.lut",
     "pilsencube.noise",
     "pilsencube.orbit",

@@ -24,7 +24,29 @@ STEPS.setflags(write=False)
 
 
 def tangent_basis(v):
-    """Two unit vectors perpendicular to each unit vector ``v`` (..., 3) and to each other, (..., 2, 3)."""
+    """Two unit vectors perpendicular to each unit vector ``v`` and to each other: its tangent plane.
+
+    Parameters
+    ----------
+    v : array_like, shape (..., 3)
+        Unit vectors (any frame; dimensionless).
+
+    Returns
+    -------
+    ndarray, shape (..., 2, 3)
+        ``e1, e2`` along axis -2: unit vectors, ``e1 . v = e2 . v = e1 . e2 = 0``; ``e1`` is ``v`` crossed
+        with the axis along ``v``'s smallest component, ``e2 = v x e1``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.likelihood import tangent_basis
+    >>> basis = tangent_basis([0.0, 0.0, 1.0])
+    >>> basis.shape
+    (2, 3)
+    >>> np.round(basis @ [0.0, 0.0, 1.0], 12).tolist()
+    [0.0, 0.0]
+    """
     v = np.asarray(v, dtype=float)
     x, y, z = v[..., 0], v[..., 1], v[..., 2]
     smallest = np.argmin(np.abs(v), axis=-1)
@@ -39,12 +61,53 @@ def tangent_basis(v):
 
 
 def stacked(readings):
-    """The 18 readings of each scene side by side, (..., 18): EPD (A), BPW (A), TPS (deg C)."""
+    """The 18 readings of each scene side by side: EPD 1-6, BPW 1-6, TPS 1-6.
+
+    Parameters
+    ----------
+    readings : pilsencube.scene.Readings
+        Batch shape ``S``, F faces (6 for PilsenCUBE).
+
+    Returns
+    -------
+    ndarray, shape S + (3F,)
+        EPD (A), BPW (A), TPS (deg C).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.scene import Readings
+    >>> from pilsencube.likelihood import stacked
+    >>> readings = Readings(np.zeros((4, 6)), np.zeros((4, 6)), np.full((4, 6), 20.0))
+    >>> stacked(readings).shape
+    (4, 18)
+    """
     return np.concatenate([getattr(readings, f) for f in READING_FIELDS], axis=-1)
 
 
 def unstacked(values, model=None):
-    """:func:`stacked` back into :class:`~pilsencube.scene.Readings`."""
+    """:func:`stacked` back into :class:`~pilsencube.scene.Readings`.
+
+    Parameters
+    ----------
+    values : ndarray, shape (..., 3F)
+        EPD (A), BPW (A), TPS (deg C), as :func:`stacked` gives them.
+    model : {None, "physical", "thesis"}, optional
+        The forward model the readings are labelled with.
+
+    Returns
+    -------
+    pilsencube.scene.Readings
+        Batch shape ``values.shape[:-1]``, F faces.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.likelihood import unstacked
+    >>> readings = unstacked(np.concatenate([np.zeros(12), np.full(6, 20.0)]))
+    >>> readings.tps_C.shape, float(readings.tps_C[0])
+    ((6,), 20.0)
+    """
     f = values.shape[-1] // 3
     return Readings(*(values[..., f * k:f * k + f] for k in range(3)), model=model)
 
@@ -55,6 +118,32 @@ def measured(values, electronics):
     Behind a circuit the thermopile's noise is a voltage; near space temperature one microvolt spans tens
     of degrees, so in deg C the noise is far from Gaussian. Without a circuit the values are returned as
     they are.
+
+    Parameters
+    ----------
+    values : array_like, shape (..., 3F)
+        Stacked readings (:func:`stacked`): EPD (A), BPW (A), TPS (deg C).
+    electronics : pilsencube.electronics.Electronics or None
+        The circuit behind the sensors; None: no conversion.
+
+    Returns
+    -------
+    ndarray, shape (..., 3F)
+        EPD (A), BPW (A), TPS output voltage (V) (``values`` itself when ``electronics`` is None).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.scene import Readings
+    >>> from pilsencube.electronics import electronics_for
+    >>> from pilsencube.likelihood import measured
+    >>> readings = Readings(np.full(6, 1e-4), np.full(6, 1e-4), np.full(6, 20.0))
+    >>> values = np.concatenate([np.full(12, 1e-4), np.full(6, 20.0)])
+    >>> volts = measured(values, electronics_for(readings))
+    >>> f"{volts[12] * 1e6:.1f} uV"
+    '-122.6 uV'
+    >>> measured(values, None) is values
+    True
     """
     if electronics is None:
         return values
@@ -65,7 +154,31 @@ def measured(values, electronics):
 
 
 def measured_sigma(readings, electronics):
-    """Rms noise of each of :func:`measured`'s values behind ``electronics``, (..., 18): A, A, V."""
+    """Rms noise of each of :func:`measured`'s values behind ``electronics``.
+
+    Parameters
+    ----------
+    readings : pilsencube.scene.Readings
+        Batch shape ``S``, F faces: the readings the noise is evaluated at (it depends on the current).
+    electronics : pilsencube.electronics.Electronics
+        The circuit (its :meth:`~pilsencube.electronics.Electronics.reading_sigma` and ``noise_terms``).
+
+    Returns
+    -------
+    ndarray, shape S + (3F,)
+        EPD (A), BPW (A), TPS (V, the preamp input's total noise).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.scene import Readings
+    >>> from pilsencube.electronics import electronics_for
+    >>> from pilsencube.likelihood import measured_sigma
+    >>> readings = Readings(np.full(6, 1e-4), np.full(6, 1e-4), np.full(6, 20.0))
+    >>> sigma = measured_sigma(readings, electronics_for(readings))
+    >>> sigma.shape, bool((sigma > 0).all())
+    ((18,), True)
+    """
     sigma = stacked(electronics.reading_sigma(readings))
     f = sigma.shape[-1] // 3
     sigma[..., 2 * f:] = electronics.noise_terms("tps", 0.0 * readings.tps_C)["total"]
@@ -73,9 +186,33 @@ def measured_sigma(readings, electronics):
 
 
 def moved(scene, delta, free):
-    """The scenes with their unknowns moved by ``delta`` (..., len(free)) along the ``free`` unknowns.
+    """The scenes with their unknowns moved by ``delta`` along the ``free`` unknowns.
 
     Albedo is kept in [0, 1] and the temperature in [1, 2000] K, the ranges a Scene accepts.
+
+    Parameters
+    ----------
+    scene : pilsencube.scene.Scene
+        Batch shape ``S``.
+    delta : array_like, shape S + (len(free),)
+        The steps, in the units of :data:`PARAMETERS`: tangent angles (rad), albedo (1), temperature (K).
+    free : sequence of int
+        Indices into :data:`PARAMETERS` of the unknowns ``delta`` moves.
+
+    Returns
+    -------
+    pilsencube.scene.Scene
+        Batch shape ``np.shape(delta)[:-1]``, the directions renormalised to unit length.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.scene import Scene
+    >>> from pilsencube.likelihood import moved
+    >>> scene = Scene(sun=[0.6, 0.0, 0.8], nadir=[0.0, 0.0, -1.0])
+    >>> turned = moved(scene, [0.01, 0.0], [0, 1])
+    >>> f"{np.degrees(np.arccos(turned.sun @ scene.sun)):.3f} deg"
+    '0.573 deg'
     """
     step = np.zeros(np.shape(delta)[:-1] + (len(PARAMETERS),))
     step[..., list(free)] = delta
@@ -91,14 +228,39 @@ def moved(scene, delta, free):
 
 
 def predicted(scene, model, electronics=None, sensors=None):
-    """Stacked readings the scenes give (..., 18): ideal, or the electronics' noise-free readback."""
+    """Stacked readings the scenes give: ideal, or the electronics' noise-free readback.
+
+    Parameters
+    ----------
+    scene : pilsencube.scene.Scene
+        Batch shape ``S``.
+    model : {"physical", "thesis"}
+        The forward model (:func:`pilsencube.scene.simulate`).
+    electronics : pilsencube.electronics.Electronics or None, optional
+        The circuit; None: the ideal readings.
+    sensors : pilsencube.sensors.SensorSet or None, optional
+        The hardware (its faults ignored); default PilsenCUBE as designed.
+
+    Returns
+    -------
+    ndarray, shape S + (3F,)
+        EPD (A), BPW (A), TPS (deg C), as :func:`stacked`.
+
+    Examples
+    --------
+    >>> from pilsencube.scene import Scene
+    >>> from pilsencube.likelihood import predicted
+    >>> values = predicted(Scene(sun=[1.0, 0.0, 0.0], nadir=[0.0, 0.0, -1.0]), "physical")
+    >>> values.shape, f"BPW 1: {values[6] * 1e3:.3f} mA"
+    ((18,), 'BPW 1: 1.153 mA')
+    """
     ideal = simulate(scene, model=model) if sensors is None else simulate(scene, model=model,
                                                                          sensors=sensors.healthy())
     return stacked(ideal if electronics is None else electronics.mean_reading(ideal))
 
 
 def predicted_measured(scene, model, electronics=None, earths=None, sensors=None):
-    """``measured(predicted(scene, model, electronics), electronics)``, (..., 18), without the round trips.
+    """``measured(predicted(scene, model, electronics), electronics)``, without the round trips.
 
     Behind a circuit the thermopile's output voltage goes straight through the readback
     (:meth:`~pilsencube.electronics.Electronics.mean_readback`): no apparent temperature is computed
@@ -106,6 +268,34 @@ def predicted_measured(scene, model, electronics=None, earths=None, sensors=None
     the same geometry with V other Earths, one cap quadrature (:func:`pilsencube.scene.detector_signals`);
     the result gets that leading axis. ``sensors``: the hardware assumed
     (:class:`pilsencube.sensors.SensorSet`, its faults ignored; default PilsenCUBE as designed).
+
+    Parameters
+    ----------
+    scene : pilsencube.scene.Scene
+        Batch shape ``S``.
+    model : {"physical", "thesis"}
+        The forward model.
+    electronics : pilsencube.electronics.Electronics or None, optional
+        The circuit; None: the ideal readings (TPS in deg C).
+    earths : tuple of (ndarray, ndarray), optional
+        ``(albedo, earth_temperature_K)``, each of shape (V,) + S: albedo (1) and temperature (K).
+    sensors : pilsencube.sensors.SensorSet or None, optional
+        The hardware assumed.
+
+    Returns
+    -------
+    ndarray, shape S + (3F,), or (V,) + S + (3F,) with ``earths``
+        EPD (A), BPW (A), TPS (V behind a circuit, else deg C).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.scene import Scene
+    >>> from pilsencube.likelihood import predicted_measured
+    >>> scene = Scene(sun=[1.0, 0.0, 0.0], nadir=[0.0, 0.0, -1.0])
+    >>> earths = (np.array([0.2, 0.3]), np.array([250.0, 255.0]))
+    >>> predicted_measured(scene, "physical", earths=earths).shape
+    (2, 18)
     """
     if sensors is not None and sensors.healthy().is_nominal:
         sensors = None
@@ -125,9 +315,30 @@ def predicted_measured(scene, model, electronics=None, earths=None, sensors=None
 def displaced(scene, offsets, free):
     """Copies of the scenes, each moved by one row of ``offsets`` along the ``free`` unknowns.
 
-    ``offsets``: (D, F), the same D displacements for every scene, or (D,) + scene.shape + (F,), each
-    scene its own. Returns a Scene of batch shape ``(D,) + scene.shape``: every displacement of every
-    scene, ready for one batched forward-model call.
+    Parameters
+    ----------
+    scene : pilsencube.scene.Scene
+        Batch shape ``S``.
+    offsets : array_like, shape (D, F) or (D,) + S + (F,)
+        The same D displacements for every scene, or each scene its own, in the units of
+        :data:`PARAMETERS` (rad, 1, K).
+    free : sequence of int
+        The F indices into :data:`PARAMETERS` the offsets move.
+
+    Returns
+    -------
+    pilsencube.scene.Scene
+        Batch shape ``(D,) + S``: every displacement of every scene, ready for one batched forward-model
+        call.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.scene import Scene
+    >>> from pilsencube.likelihood import displaced
+    >>> scenes = Scene(sun=[[1.0, 0.0, 0.0]] * 5, nadir=[[0.0, 0.0, -1.0]] * 5)
+    >>> displaced(scenes, 1e-3 * np.eye(2), [0, 1]).shape
+    (2, 5)
     """
     offsets = np.asarray(offsets, dtype=float)
     count, shape = len(offsets), scene.shape
@@ -140,7 +351,35 @@ def displaced(scene, offsets, free):
 
 
 def jacobian(scene, model, electronics=None, free=range(4), sensors=None):
-    """d readings / d unknowns by central differences, all evaluations in one batched call, (..., 18, F)."""
+    """d readings / d unknowns by central differences, all evaluations in one batched call.
+
+    The steps are :data:`STEPS`.
+
+    Parameters
+    ----------
+    scene : pilsencube.scene.Scene
+        Batch shape ``S``.
+    model : {"physical", "thesis"}
+        The forward model.
+    electronics : pilsencube.electronics.Electronics or None, optional
+        The circuit; None: the ideal readings.
+    free : sequence of int, optional
+        The F unknowns (indices into :data:`PARAMETERS`); default the four direction angles.
+    sensors : pilsencube.sensors.SensorSet or None, optional
+        The hardware; default PilsenCUBE as designed.
+
+    Returns
+    -------
+    ndarray, shape S + (3F_readings, F)
+        The Jacobian: A/rad and deg C/rad for the angles (A and deg C per unit albedo, per K).
+
+    Examples
+    --------
+    >>> from pilsencube.scene import Scene
+    >>> from pilsencube.likelihood import jacobian
+    >>> jacobian(Scene(sun=[0.6, 0.0, 0.8], nadir=[0.0, 0.0, -1.0]), "physical").shape
+    (18, 4)
+    """
     free = list(free)
     k = len(free)
     offsets = np.concatenate([np.diag(STEPS[free]), -np.diag(STEPS[free])])  # (2F, F)
@@ -155,6 +394,33 @@ def fisher_covariance(jac, sigma):
     An unknown the readings do not see at all (albedo over the night side, the Sun in eclipse, a clipped
     channel's only source) gets NaN variance and leaves the others' bound as if it were known; where
     the rest is still singular (cond > 1e12 after equilibration) everything is NaN.
+
+    Parameters
+    ----------
+    jac : ndarray, shape (..., N, F)
+        The readings' Jacobian (:func:`jacobian`), readings' units per unknown's unit.
+    sigma : array_like, shape (..., N)
+        Each reading's noise rms, in the readings' units.
+
+    Returns
+    -------
+    ndarray, shape (..., F, F)
+        The Cramér-Rao bound's covariance, in the unknowns' units squared (rad^2 for the angles).
+
+    References
+    ----------
+    Kay, S. M. (1993), Fundamentals of Statistical Signal Processing: Estimation Theory, sec. 3.9
+    (the Gaussian case).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.likelihood import fisher_covariance
+    >>> cov = fisher_covariance(np.array([[2.0, 0.0], [0.0, 1.0], [0.0, 0.0]]), [0.1, 0.1, 0.1])
+    >>> np.round(np.sqrt(np.diagonal(cov)), 3).tolist()
+    [0.05, 0.1]
+    >>> bool(np.isnan(fisher_covariance(np.array([[1.0, 0.0]]), [1.0])).all(axis=0)[1])
+    True
     """
     weighted = jac / np.asarray(sigma, dtype=float)[..., None]
     fisher = np.swapaxes(weighted, -1, -2) @ weighted
@@ -186,12 +452,16 @@ def hardware_derivatives(scene, model, electronics, sensors, tolerances, base=No
 
     Parameters
     ----------
-    scene : Scene
+    scene : pilsencube.scene.Scene
+        Batch shape ``S``.
     model : {"physical"}
-    electronics : Electronics or None
+        The forward model.
+    electronics : pilsencube.electronics.Electronics or None
+        The circuit; None: the ideal readings.
     sensors : pilsencube.sensors.SensorSet or None
         The hardware the derivatives are taken at (faults ignored); default PilsenCUBE as designed.
     tolerances : pilsencube.sensors.Tolerances
+        The hardware's rms spreads; only the kinds with a non-zero rms are differentiated.
     base : ndarray, optional
         ``predicted_measured(scene, model, electronics, sensors=sensors)``, if already computed.
     measured_units : bool
@@ -203,6 +473,16 @@ def hardware_derivatives(scene, model, electronics, sensors, tolerances, base=No
     dict
         As :func:`pilsencube.sensors.hardware_covariance` takes it: ``"scale"``, ``"offset"``,
         ``"exponent"`` (..., 3F) and ``"tilt"`` (..., 2, 3F), in measured units (A, V) per unit.
+
+    Examples
+    --------
+    >>> from pilsencube.scene import Scene
+    >>> from pilsencube.sensors import Tolerances
+    >>> from pilsencube.likelihood import hardware_derivatives
+    >>> scene = Scene(sun=[0.6, 0.0, 0.8], nadir=[0.0, 0.0, -1.0])
+    >>> slopes = hardware_derivatives(scene, "physical", None, None, Tolerances.only(gain=0.02))
+    >>> sorted(slopes), slopes["scale"].shape
+    (['scale'], (18,))
     """
     sensors = as_sensor_set(sensors).healthy()
     predict = predicted_measured if measured_units else predicted
@@ -252,6 +532,15 @@ def consider_whitening(sigma, derivatives, tolerances, sensors, removed=None):
     ndarray, (..., 3F, 3F)
         W = L^-1, L the Cholesky factor of C (lower triangular): W r are the residuals in units of
         their covariance.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.sensors import Tolerances
+    >>> from pilsencube.likelihood import consider_whitening
+    >>> w = consider_whitening(np.full(18, 2.0), {}, Tolerances.none(), None)
+    >>> w.shape, float(w[0, 0])
+    ((18, 18), 0.5)
     """
     sensors = as_sensor_set(sensors)
     sigma = np.asarray(sigma, dtype=float)

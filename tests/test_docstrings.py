@@ -15,9 +15,13 @@ import pilsencube
 MODULES = sorted(m.name for m in pkgutil.walk_packages(pilsencube.__path__, "pilsencube."))
 # Modules whose docstrings are complete; each one finished joins the list, until it is all of MODULES.
 COMPLETE: set[str] = {
+    "pilsencube.attitude",
+    "pilsencube.attitude.common",
+    "pilsencube.attitude.ml",
     "pilsencube.attitude.onboard",
     "pilsencube.attitude.thesis",
     "pilsencube.attitude.vector",
+    "pilsencube.calibration",
     "pilsencube.cli",
     "pilsencube.constants",
     "pilsencube.detectors",
@@ -31,6 +35,7 @@ COMPLETE: set[str] = {
     "pilsencube.plotting",
     "pilsencube.quantize",
     "pilsencube.reproduce",
+    "pilsencube.sensors",
     "pilsencube.spectra",
     "pilsencube.thesis_data",
     "pilsencube.web",

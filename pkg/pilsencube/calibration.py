@@ -89,8 +89,27 @@ class Calibration:
         The samples the last iteration used (the others: chi-square per channel above
         :data:`OUTLIER_CHI2_PER_CHANNEL`).
     iterations : int
+        The Gauss-Newton iterations run.
     history : tuple of float
         The total chi-square (plus prior) after each iteration.
+
+    Examples
+    --------
+    A cube whose photodiodes' gains are off by up to 2.6 %, calibrated from 20 noise-free samples in one
+    iteration (:func:`calibrate` has a fuller example):
+
+    >>> import numpy as np
+    >>> import pilsencube as pc
+    >>> from pilsencube import calibration, evaluate
+    >>> from pilsencube.sensors import NOMINAL, Tolerances
+    >>> gains = Tolerances.only(gain=0.02)
+    >>> cube = NOMINAL.perturbed(gains, np.random.default_rng(1))
+    >>> readings = pc.simulate(evaluate.uniform_scenes(20, np.random.default_rng(0)), sensors=cube)
+    >>> cal = calibration.calibrate(readings, tolerances=gains, iterations=1)
+    >>> cal.parameters[:2], cal.estimate.shape, cal.covariance.shape  # a scale per photodiode channel
+    (('scale:epd1', 'scale:epd2'), (12,), (12, 12))
+    >>> cal.scenes.shape, cal.chi2.shape, cal.iterations
+    ((20,), (20,), 1)
     """
 
     sensors: SensorSet
@@ -109,7 +128,31 @@ def common_rotation(sensors, reference=NOMINAL, channels=None):
     """The small rotation (rotation vector, rad, (3,)) that best turns ``reference``'s normals onto ``sensors``'.
 
     Least squares over the ``channels`` (default all; e.g. ``range(12)`` for the photodiodes): the
-    normals' mean misalignment, which no calibration from these sensors alone can see.
+    normals' mean misalignment, which no calibration from these sensors alone can see. Linearised
+    (``n1 - n0 = omega x n0``): exact to first order in the misalignment.
+
+    Parameters
+    ----------
+    sensors : pilsencube.sensors.SensorSet
+        The hardware whose normals are compared (e.g. a built cube, or a calibration's ``sensors``).
+    reference : pilsencube.sensors.SensorSet
+        The hardware compared with (default PilsenCUBE as designed).
+    channels : array_like of int, optional
+        Indices of the channels used (stacked EPD 1-6, BPW 1-6, TPS 1-6); default all.
+
+    Returns
+    -------
+    ndarray, shape (3,), rad
+        The rotation vector omega (its direction the axis, its norm the angle).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.calibration import common_rotation, rotated
+    >>> from pilsencube.sensors import NOMINAL
+    >>> turned = rotated(NOMINAL, [0.0, 0.0, np.radians(1.0)])  # 1 deg about +Z
+    >>> np.round(np.degrees(common_rotation(turned)), 3).tolist()  # deg
+    [0.0, 0.0, 1.0]
     """
     channels = np.arange(sensors.n_channels) if channels is None else np.asarray(channels)
     n0, n1 = reference.normals[channels], sensors.normals[channels]
@@ -122,7 +165,31 @@ def common_rotation(sensors, reference=NOMINAL, channels=None):
 
 
 def rotated(sensors, rotation_vector):
-    """``sensors`` with every normal turned by the small rotation ``rotation_vector`` (rad)."""
+    """``sensors`` with every normal turned by the small rotation ``rotation_vector`` (rad).
+
+    Used to put a true cube in the frame a calibration defines: ``rotated(cube, -common_rotation(cube))``.
+
+    Parameters
+    ----------
+    sensors : pilsencube.sensors.SensorSet
+        The hardware to turn.
+    rotation_vector : array_like, shape (3,), rad
+        The rotation: its direction the axis, its norm the angle.
+
+    Returns
+    -------
+    pilsencube.sensors.SensorSet
+        A copy of ``sensors`` with the turned normals (scales, offsets and faults as they were).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.calibration import rotated
+    >>> from pilsencube.sensors import NOMINAL
+    >>> turned = rotated(NOMINAL, [0.0, 0.0, np.radians(90.0)])
+    >>> np.round(turned.normals[0], 3).tolist()  # face 1's EPD, +X turned to +Y
+    [0.0, 1.0, 0.0]
+    """
     return sensors.replace(normals=Rotation.from_rotvec(rotation_vector).apply(np.array(sensors.normals)))
 
 
@@ -223,6 +290,14 @@ def calibrate(readings, electronics=None, tolerances=None, altitude_km=600.0, se
     Returns
     -------
     Calibration
+        The calibrated ``sensors``, the parameters' changes from the prior with their covariance and
+        per-channel 1-sigma, each sample's fitted scene and chi-square.
+
+    Raises
+    ------
+    ValueError
+        If ``readings`` is not a Readings, ``tolerances`` not a Tolerances, the prior ``sensors`` not
+        PilsenCUBE's six faces, or there are fewer than 10 samples.
 
     Notes
     -----
@@ -237,6 +312,35 @@ def calibrate(readings, electronics=None, tolerances=None, altitude_km=600.0, se
     complement S = D - sum_n B_n' A_n^-1 B_n (plus the gauge constraint, see the module's docstring)
     and then ds per sample. A step that does not lower the total cost is halved (up to three times).
     The covariance of the hardware parameters is S^-1 at the end.
+
+    References
+    ----------
+    Springmann, J. C. and Cutler, J. W., "On-orbit calibration of photodiodes for attitude
+    determination", Journal of Guidance, Control, and Dynamics 37 (6), 2014, doi:10.2514/1.G000116
+    (with the attitude known; here it is fitted with the hardware).
+
+    Examples
+    --------
+    A cube whose photodiodes' gains are off by up to 2.6 % (drawn from 2 % rms), 20 noise-free samples
+    at random attitudes; one iteration finds every gain to a few hundredths of a per cent:
+
+    >>> import numpy as np
+    >>> import pilsencube as pc
+    >>> from pilsencube import evaluate
+    >>> from pilsencube.calibration import calibrate
+    >>> from pilsencube.sensors import NOMINAL, Tolerances
+    >>> gains = Tolerances.only(gain=0.02)
+    >>> cube = NOMINAL.perturbed(gains, np.random.default_rng(1))
+    >>> readings = pc.simulate(evaluate.uniform_scenes(20, np.random.default_rng(0)), sensors=cube)
+    >>> cal = calibrate(readings, tolerances=gains, iterations=1)
+    >>> before = np.max(np.abs(cube.scale[:12] - 1.0))
+    >>> after = np.max(np.abs(cal.sensors.scale[:12] - cube.scale[:12]))
+    >>> f"largest gain error {100 * before:.2f} %, after calibration {100 * after:.2f} %"
+    'largest gain error 2.59 %, after calibration 0.04 %'
+    >>> calibrate(pc.simulate(pc.Scene(sun=[1.0, 0.0, 0.0], nadir=[0.0, 0.0, -1.0])))  # one sample
+    Traceback (most recent call last):
+    ...
+    ValueError: calibrate needs many samples at varied attitudes, got 1
     """
     if not isinstance(readings, Readings):
         raise ValueError(f"readings must be a pilsencube.Readings, got {type(readings).__name__}")

@@ -86,12 +86,51 @@ def estimate(readings, method="thesis", model=None, altitude_km=DEFAULT_ALTITUDE
     Returns
     -------
     Estimate
+        Batch shape ``readings.shape``: ``sun_az``, ``sun_el``, ``earth_az``, ``earth_el`` in deg (NaN where
+        undetermined), each detector's own pair in ``per_detector``, and the method's extras (the thesis's
+        codes, the fits' ``consistent``, maximum likelihood's 1-sigma ``sun_sigma_deg``, ``earth_sigma_deg``).
 
     Raises
     ------
     ValueError
         Naming the argument: an unknown method or model, readings that are not Readings, assumed values
-        out of range, ``electronics`` that is not an Electronics (or given to a method other than "ml").
+        out of range, ``electronics`` that is not an Electronics (or given to a method other than "ml"),
+        ``tolerances`` that is not a Tolerances (or given to a method other than "ml"), hardware a method
+        cannot take (see ``sensors``).
+
+    See Also
+    --------
+    pilsencube.attitude.thesis.thesis_estimate, pilsencube.attitude.vector.vector_estimate,
+    pilsencube.attitude.least_squares.least_squares_estimate, pilsencube.attitude.ml.ml_estimate
+
+    References
+    ----------
+    Karel 2013, sec. 5.3 (the face split, the rules, the 5 deg quantisation) and script D.5 (the thesis
+    method); Kay 1993, ch. 7 (maximum likelihood) and Markley & Crassidis 2014 (vector methods).
+
+    Examples
+    --------
+    Two scenes, simulated and estimated by the vector method and by maximum likelihood:
+
+    >>> import numpy as np
+    >>> import pilsencube as pc
+    >>> sun = pc.azel_to_vector([30.0, 120.0], [20.0, -10.0])
+    >>> nadir = pc.azel_to_vector([200.0, 300.0], [-40.0, 30.0])
+    >>> readings = pc.simulate(pc.Scene(sun=sun, nadir=nadir))
+    >>> est = pc.estimate(readings, method="vector")
+    >>> est.method, est.sun_az.shape, est.sun_vector.shape
+    ('vector', (2,), (2, 3))
+    >>> np.round(est.sun_az, 1).tolist()  # deg
+    [30.0, 120.0]
+    >>> ml = pc.estimate(readings, method="ml")
+    >>> np.round(ml.earth_el, 1).tolist(), ml.consistent.tolist()  # deg
+    ([-40.0, 30.0], [True, True])
+    >>> bool(np.all(ml.sun_sigma_deg < 0.1))  # 1-sigma, deg, ideal readings
+    True
+    >>> pc.estimate(readings, method="kalman")
+    Traceback (most recent call last):
+    ...
+    ValueError: method must be one of ('thesis', 'onboard', 'vector', 'least_squares', 'ml'), got 'kalman'
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")

@@ -312,14 +312,40 @@ def _apart(v, fixed, angle_rad):
 
 def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, earth_temperature_K=None,
                 electronics=None, iterations=12, sensors=None, tolerances=None, reject_faults=None):
-    """See :func:`pilsencube.estimate` (method="ml"); the assumed values are scalars here, None = unknown.
+    """Maximum-likelihood Sun and nadir (and albedo, Earth temperature) from a batch of readings.
 
-    Scenes whose photodiodes show no Sun (the vector estimate finds none) are fitted for nadir and the
-    Earth's temperature, the Sun held behind the Earth where it best explains the readings
-    (``_dusk_start``) and the albedo left as assumed (reported NaN when unknown): no reading sees it
-    then. A Sun free in the shadow only slows the fit (its steps cross the limb); its unknown position
+    What :func:`pilsencube.estimate` runs for ``method="ml"``; the assumed values are scalars here,
+    None = unknown (fitted). Scenes whose photodiodes show no Sun (the vector estimate finds none) are
+    fitted for nadir and the Earth's temperature, the Sun held behind the Earth where it best explains
+    the readings (``_dusk_start``) and the albedo left as assumed (reported NaN when unknown): no
+    reading sees it then. A Sun free in the shadow only slows the fit (its steps cross the limb); its unknown position
     enters their uncertainty instead. Those the fit cannot explain so are fitted again with every unknown
     free, like the others.
+
+    Parameters
+    ----------
+    readings : pilsencube.Readings
+        Any batch shape (...,); the 18 readings of each scene (EPD 1-6 and BPW 1-6 in A, TPS 1-6 in deg C).
+    model : {"physical", "thesis"}
+        The forward model that predicts the readings (and whose curves the vector start inverts).
+    altitude_km : float, km
+        The altitude the fit assumes (above the mean Earth radius).
+    albedo : float or None
+        The Lambertian albedo in [0, 1], or None: unknown, fitted (started at 0.30).
+    earth_temperature_K : float or None, K
+        The Earth's blackbody temperature, or None: unknown, fitted (started at 288 K).
+    electronics : pilsencube.electronics.Electronics, optional
+        The circuit that made the readings: its noise weights them and its readback is predicted. None:
+        ideal readings, weighted by :data:`IDEAL_RELATIVE_NOISE` of each reading.
+    iterations : int
+        The most Levenberg-Marquardt iterations per fit (the fit ends earlier, see :data:`CONVERGED`).
+    sensors : pilsencube.sensors.SensorSet, optional
+        The hardware assumed (default PilsenCUBE as designed, e.g. a calibration's ``Calibration.sensors``);
+        its faulty channels are left out.
+    tolerances : pilsencube.sensors.Tolerances, optional
+        How far the true hardware may be from ``sensors``: carried into the readings' covariance.
+    reject_faults : bool, optional
+        Leave out channels the residuals show faulty (default: True with ``tolerances``).
 
     Returns
     -------
@@ -340,6 +366,29 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
     the channel with the largest normalised residual (Baarda's w-test: the residual over its own rms
     after the fit) is left out, at most :data:`MAX_FAULTY` channels, and the scene fitted again (the
     test's degrees of freedom one fewer each time).
+
+    References
+    ----------
+    Kay 1993, ch. 3 (the Cramér-Rao bound, the Fisher information) and ch. 7 (maximum likelihood);
+    Markley & Crassidis 2014 (attitude estimation from vector measurements).
+
+    Examples
+    --------
+    Two scenes with ideal readings: the fit finds the directions, with their 1-sigma uncertainty, and
+    the albedo and Earth temperature that made them:
+
+    >>> import numpy as np
+    >>> import pilsencube as pc
+    >>> from pilsencube.attitude.ml import ml_estimate
+    >>> sun = pc.azel_to_vector([30.0, 120.0], [20.0, -10.0])
+    >>> nadir = pc.azel_to_vector([200.0, 300.0], [-40.0, 30.0])
+    >>> est = ml_estimate(pc.simulate(pc.Scene(sun=sun, nadir=nadir)))
+    >>> np.round([est.sun_az, est.sun_el], 1).tolist()  # deg
+    [[30.0, 120.0], [20.0, -10.0]]
+    >>> est.consistent.tolist(), bool(np.all(est.earth_sigma_deg < 0.1))  # chi-square test; 1-sigma < 0.1 deg
+    ([True, True], True)
+    >>> np.round(est.albedo, 3).tolist(), np.round(est.earth_temperature_K, 1).tolist()  # fitted; K
+    ([0.3, 0.3], [288.0, 288.0])
     """
     start_albedo = EARTH_ALBEDO if albedo is None else albedo
     start_temperature = EARTH_TEMPERATURE_K if earth_temperature_K is None else earth_temperature_K

@@ -36,6 +36,7 @@ COMPLETE: set[str] = {
     "pilsencube.quantize",
     "pilsencube.reproduce",
     "pilsencube.sensors",
+    "pilsencube.sensors",
     "pilsencube.spectra",
     "pilsencube.thesis_data",
     "pilsencube.web",

@@ -61,10 +61,31 @@ def _tangent_basis(n):
 
 
 def tilted(normals, tilt_rad):
-    """Unit normals ``normals`` (..., 3) moved by ``tilt_rad`` (..., 2) in their own tangent planes, rad.
+    """Unit normals moved by small angles in their own tangent planes.
 
-    The tangent plane's basis is :func:`_tangent_basis` of each normal: a tilt (t1, t2) turns the normal
-    by sqrt(t1^2 + t2^2) (to first order) towards t1 e1 + t2 e2.
+    The tangent plane's basis (e1, e2) of each normal is ``normal x e_k`` for the axis ``e_k`` along its
+    smallest component, then ``normal x e1``: a tilt (t1, t2) turns the normal by sqrt(t1^2 + t2^2) (to
+    first order) towards t1 e1 + t2 e2.
+
+    Parameters
+    ----------
+    normals : array_like, shape (..., 3)
+        Unit normals (body frame).
+    tilt_rad : array_like, shape (..., 2)
+        The tilt along e1 and e2, rad.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        The moved normals, unit length.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.sensors import tilted
+    >>> normal = tilted([1.0, 0.0, 0.0], [0.01, 0.0])
+    >>> f"{np.degrees(np.arccos(normal[0])):.3f} deg"
+    '0.573 deg'
     """
     normals = np.asarray(normals, dtype=float)
     basis = _tangent_basis(normals)
@@ -116,6 +137,23 @@ class Tolerances:
         Rms of each channel's temperature coefficient of responsivity, 1/K (nominal 0). Silicon
         photodiodes change by roughly +-0.1 %/K in the visible; it matters only when ``simulate`` is told a
         cube temperature other than the reference.
+
+    Raises
+    ------
+    ValueError
+        If a field is not a number, not finite or negative.
+
+    References
+    ----------
+    Springmann, J. C. and Cutler, J. W. (2014), "On-orbit calibration of photodiodes for attitude
+    determination", J. Guid. Control Dyn. 37 (6): the photodiodes' scale factors and alignments in flight.
+
+    Examples
+    --------
+    >>> from pilsencube.sensors import Tolerances
+    >>> tolerances = Tolerances()
+    >>> f"gain {tolerances.gain:.0%}, alignment {tolerances.alignment_deg} deg"
+    'gain 2%, alignment 0.5 deg'
     """
 
     gain: float = 0.02
@@ -137,12 +175,42 @@ class Tolerances:
 
     @classmethod
     def none(cls):
-        """No error at all: every field 0 (a start for ``dataclasses.replace``, or ``Tolerances.only``)."""
+        """No error at all: every field 0 (a start for ``dataclasses.replace``, or ``Tolerances.only``).
+
+        Returns
+        -------
+        Tolerances
+            Every rms 0.
+
+        Examples
+        --------
+        >>> from pilsencube.sensors import Tolerances
+        >>> Tolerances.none().gain, Tolerances.none().alignment_deg
+        (0.0, 0.0)
+        """
         return cls(gain=0.0, alignment_deg=0.0, tps_offset_V=0.0, tps_gain=0.0)
 
     @classmethod
     def only(cls, **values):
-        """The errors named, every other field 0: ``Tolerances.only(gain=0.02, alignment_deg=1.0)``."""
+        """The errors named, every other field 0: ``Tolerances.only(gain=0.02, alignment_deg=1.0)``.
+
+        Parameters
+        ----------
+        **values : float
+            Fields of :class:`Tolerances` and their rms, in each field's unit (1, deg, V, A, 1/K).
+
+        Returns
+        -------
+        Tolerances
+            Those errors, every other field 0.
+
+        Examples
+        --------
+        >>> from pilsencube.sensors import Tolerances
+        >>> tolerances = Tolerances.only(alignment_deg=1.0)
+        >>> tolerances.alignment_deg, tolerances.gain
+        (1.0, 0.0)
+        """
         return replace(cls.none(), **values)
 
 
@@ -179,10 +247,30 @@ class SensorSet:
     faults : sequence of str, length 3F, default all ``""``
         Each channel's fault, one of :data:`FAULT_KINDS` or ``""`` (healthy); see :meth:`with_faults`.
 
+    Raises
+    ------
+    ValueError
+        If ``mounting`` is not (F, 3) with F >= 1, ``normals`` not (3F, 3), a per-channel value not finite
+        or a fault not one of :data:`FAULT_KINDS` or ``""``.
+
     Notes
     -----
     Arrays are read-only copies. A SensorSet is compared by identity (``eq=False``); use
     :attr:`is_nominal` to ask whether it is PilsenCUBE as designed.
+
+    References
+    ----------
+    Basilisk astrodynamics framework, ``coarseSunSensor`` module (AVS Lab, University of Colorado): the
+    cosine-exponent angular response and the fault kinds.
+
+    Examples
+    --------
+    >>> from pilsencube.sensors import SensorSet
+    >>> sensors = SensorSet()
+    >>> sensors.n_faces, sensors.n_channels, sensors.is_nominal
+    (6, 18, True)
+    >>> sensors.channel_names[:3]
+    ('epd1', 'epd2', 'epd3')
     """
 
     mounting: np.ndarray = field(default_factory=lambda: FACE_NORMALS)
@@ -218,9 +306,26 @@ class SensorSet:
 
     @classmethod
     def from_normals(cls, normals, **channels):
-        """A sensor head of one's own: a face (EPD, BPW and TPS) along each of ``normals`` (F, 3).
+        """A sensor head of one's own: a face (EPD, BPW and TPS) along each of ``normals``.
 
-        ``channels``: the per-channel fields of the class (``scale``, ``offset``, ...), optional.
+        Parameters
+        ----------
+        normals : array_like, shape (F, 3)
+            The faces' design normals (body frame; normalised here).
+        **channels : array_like, shape (3F,)
+            The per-channel fields of the class (``scale``, ``offset``, ...), optional.
+
+        Returns
+        -------
+        SensorSet
+            F faces, 3F channels.
+
+        Examples
+        --------
+        >>> from pilsencube.sensors import SensorSet
+        >>> head = SensorSet.from_normals([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+        >>> head.n_faces, head.n_channels, head.is_pilsencube_geometry
+        (3, 9, False)
         """
         return cls(mounting=normals, **channels)
 
@@ -238,7 +343,29 @@ class SensorSet:
         return tuple(f"{kind}{face + 1}" for kind in CHANNEL_KINDS for face in range(self.n_faces))
 
     def channel_index(self, channel):
-        """The stacked index of a channel given by name (``"bpw3"``) or index."""
+        """The stacked index of a channel given by name (``"bpw3"``) or index.
+
+        Parameters
+        ----------
+        channel : str or int
+            A name of :attr:`channel_names` (faces from 1) or a stacked index in 0..3F-1.
+
+        Returns
+        -------
+        int
+            The stacked index (kind ``index // F`` on face ``index % F``).
+
+        Raises
+        ------
+        ValueError
+            If the name is not a channel's, or the index not a whole number in range.
+
+        Examples
+        --------
+        >>> from pilsencube.sensors import SensorSet
+        >>> SensorSet().channel_index("tps3"), SensorSet().channel_index(7)
+        (14, 7)
+        """
         if isinstance(channel, str):
             if channel not in self.channel_names:
                 raise ValueError(f"no channel {channel!r}: the channels are {self.channel_names}")
@@ -271,13 +398,57 @@ class SensorSet:
         return any(self.faults)
 
     def require_pilsencube(self, what):
-        """Raise a ValueError unless the faces are PilsenCUBE's six along +-X, +-Y, +-Z."""
+        """Raise a ValueError unless the faces are PilsenCUBE's six along +-X, +-Y, +-Z.
+
+        Parameters
+        ----------
+        what : str
+            What needs them (an estimator's name), for the message.
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        ValueError
+            If the faces are not PilsenCUBE's six (:attr:`is_pilsencube_geometry`).
+
+        Examples
+        --------
+        >>> from pilsencube.sensors import SensorSet
+        >>> SensorSet().require_pilsencube("TRIAD") is None
+        True
+        >>> SensorSet.from_normals([[1.0, 0.0, 0.0]]).require_pilsencube("TRIAD")
+        Traceback (most recent call last):
+        ...
+        ValueError: TRIAD needs PilsenCUBE's six faces along +X, +Y, -X, -Y, +Z, -Z; ...
+        """
         if not self.is_pilsencube_geometry:
             raise ValueError(f"{what} needs PilsenCUBE's six faces along +X, +Y, -X, -Y, +Z, -Z; this sensor set "
                              f"has {self.n_faces} faces along {np.round(self.mounting, 3).tolist()}")
 
     def replace(self, **changes):
-        """A copy with some fields changed (``dataclasses.replace``)."""
+        """A copy with some fields changed (``dataclasses.replace``).
+
+        Parameters
+        ----------
+        **changes
+            Fields of :class:`SensorSet` and their new values (units as the class's Parameters).
+
+        Returns
+        -------
+        SensorSet
+            The copy, checked as a new one is.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from pilsencube.sensors import SensorSet
+        >>> brighter = SensorSet().replace(scale=np.full(18, 1.1))
+        >>> float(brighter.scale[0]), brighter.is_nominal
+        (1.1, False)
+        """
         return replace(self, **changes)
 
     def with_faults(self, faults):
@@ -286,6 +457,29 @@ class SensorSet:
         Kinds are :data:`FAULT_KINDS`; ``""`` heals a channel. Faults act in :func:`pilsencube.simulate` on the
         readings as delivered (after the electronics and their noise, like Basilisk's CSS faults on its
         output): see :data:`FAULT_KINDS`.
+
+        Parameters
+        ----------
+        faults : mapping of (str or int) to str
+            ``{channel: kind}``: a channel name or stacked index, and a fault kind or ``""``.
+
+        Returns
+        -------
+        SensorSet
+            The copy with those channels' faults set, the others kept.
+
+        Raises
+        ------
+        ValueError
+            If a kind is not one of :data:`FAULT_KINDS` or ``""`` (or a channel unknown:
+            :meth:`channel_index`).
+
+        Examples
+        --------
+        >>> from pilsencube.sensors import SensorSet
+        >>> broken = SensorSet().with_faults({"bpw3": "off"})
+        >>> broken.faults[8], broken.has_faults
+        ('off', True)
         """
         new = list(self.faults)
         for channel, kind in dict(faults).items():
@@ -295,7 +489,19 @@ class SensorSet:
         return replace(self, faults=tuple(new))
 
     def healthy(self):
-        """The same hardware without its faults."""
+        """The same hardware without its faults.
+
+        Returns
+        -------
+        SensorSet
+            A copy with every channel healthy (``""``).
+
+        Examples
+        --------
+        >>> from pilsencube.sensors import SensorSet
+        >>> SensorSet().with_faults({0: "stuck_max"}).healthy().has_faults
+        False
+        """
         return replace(self, faults=())
 
     def perturbed(self, tolerances, rng):
@@ -310,11 +516,27 @@ class SensorSet:
         Parameters
         ----------
         tolerances : Tolerances
+            The rms of each error.
         rng : numpy.random.Generator
+            The random numbers (seeded for a reproducible cube).
 
         Returns
         -------
         SensorSet
+            One built cube.
+
+        Raises
+        ------
+        ValueError
+            If ``tolerances`` is not a :class:`Tolerances` or ``rng`` not a ``numpy.random.Generator``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from pilsencube.sensors import SensorSet, Tolerances
+        >>> built = SensorSet().perturbed(Tolerances(), np.random.default_rng(0))
+        >>> np.round(built.scale[:3], 4).tolist(), built.is_nominal
+        ([0.9535, 0.9956, 0.9751], False)
         """
         if not isinstance(tolerances, Tolerances):
             raise ValueError(f"tolerances must be a pilsencube.sensors.Tolerances, got {type(tolerances).__name__}")
@@ -334,9 +556,28 @@ class SensorSet:
     def moved(self, normal_tilt_rad=None, scale=None, offset=None, exponent=None):
         """A copy with every channel changed by the given amounts (an estimator's or a calibration's step).
 
-        ``normal_tilt_rad`` (3F, 2): each channel's normal moved in its own tangent plane
-        (:func:`tilted`); ``scale`` (3F,): relative change (the new scale is scale * (1 + value));
-        ``offset``, ``exponent`` (3F,): added.
+        Parameters
+        ----------
+        normal_tilt_rad : array_like, shape (3F, 2), optional
+            Each channel's normal moved in its own tangent plane (:func:`tilted`), rad.
+        scale : array_like, shape (3F,), optional
+            Relative change: the new scale is scale * (1 + value).
+        offset : array_like, shape (3F,), optional
+            Added to the offsets: A for the photodiodes, V for the thermopiles.
+        exponent : array_like, shape (3F,), optional
+            Added to the response exponents.
+
+        Returns
+        -------
+        SensorSet
+            The changed copy (faults kept).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from pilsencube.sensors import SensorSet
+        >>> float(SensorSet().moved(scale=np.full(18, 0.01)).scale[0])
+        1.01
         """
         changes = {}
         if normal_tilt_rad is not None:
@@ -350,9 +591,26 @@ class SensorSet:
         return replace(self, **changes)
 
     def response_table(self, size):
-        """Each channel's angular response on ``size + 1`` cosines in [0, 1], float32, (size + 1, 3F).
+        """Each channel's angular response on ``size + 1`` evenly spaced cosines in [0, 1].
 
         The detector's datasheet response g(mu) times mu^kappa; 0 at mu = 0. Cached per size.
+
+        Parameters
+        ----------
+        size : int
+            Intervals of the table: rows at mu = k / size, k = 0..size.
+
+        Returns
+        -------
+        ndarray of float32, shape (size + 1, 3F)
+            The relative response (1 at normal incidence), read-only.
+
+        Examples
+        --------
+        >>> from pilsencube.sensors import SensorSet
+        >>> table = SensorSet().response_table(16)
+        >>> table.shape, str(table.dtype), float(table[0, 0])
+        ((17, 18), 'float32', 0.0)
         """
         cache = self._tables
         if size not in cache:
@@ -374,7 +632,31 @@ class SensorSet:
         return {}
 
     def angular_response(self, cos_incidence):
-        """Each channel's response to a collimated beam, (..., 3F) from cosines (..., 3F); 0 behind the face."""
+        """Each channel's relative response to a collimated beam; 0 behind the face.
+
+        Parameters
+        ----------
+        cos_incidence : array_like, shape (..., 3F)
+            The cosine of each channel's angle of incidence.
+
+        Returns
+        -------
+        ndarray, shape (..., 3F)
+            The datasheet response g(mu) times mu^kappa (1 at normal incidence, 0 for mu <= 0).
+
+        References
+        ----------
+        Karel 2013, ch. 3 and appendix B (the datasheets' angular characteristics); the TPS's, scripts
+        D.2-D.4.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from pilsencube.sensors import SensorSet
+        >>> response = SensorSet().angular_response(np.full(18, 0.5))  # 60 deg incidence
+        >>> np.round(response[[0, 6, 12]], 3).tolist()  # EPD, BPW, TPS of face 1
+        [0.337, 0.421, 0.05]
+        """
         mu = np.asarray(cos_incidence, dtype=float)
         f = self.n_faces
         out = np.concatenate([det.DETECTORS[k].angular_response(mu[..., i * f:(i + 1) * f])
@@ -387,9 +669,26 @@ class SensorSet:
     def apply(self, signals, cube_temperature_K=None):
         """The channels' outputs from their signals on their normals: scale, temperature, offset.
 
-        ``signals`` (..., 3F): photocurrents (A) and thermopile outputs (V) the detectors make on their
-        actual normals with their actual responses. ``cube_temperature_K`` (...): the cube's temperature;
-        ``None`` the reference (no temperature effect).
+        Parameters
+        ----------
+        signals : array_like, shape (..., 3F)
+            Photocurrents (A) and thermopile outputs (V) the detectors make on their actual normals with
+            their actual responses.
+        cube_temperature_K : array_like, shape (...), optional
+            The cube's temperature, K; None: the reference (no temperature effect).
+
+        Returns
+        -------
+        ndarray, shape (..., 3F)
+            s (1 + alpha (T_cube - T_ref)) x + b: A for the photodiodes, V for the thermopiles.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from pilsencube.sensors import SensorSet
+        >>> dark = SensorSet().replace(offset=np.full(18, 1e-6))
+        >>> f"{dark.apply(np.full(18, 1e-4))[0] * 1e6:.1f} uA"
+        '101.0 uA'
         """
         factor = self.scale
         if cube_temperature_K is not None and np.any(self.tempco_per_K):
@@ -403,7 +702,31 @@ NOMINAL = SensorSet()
 
 
 def as_sensor_set(sensors, name="sensors"):
-    """``sensors`` checked: a SensorSet, or None for :data:`NOMINAL`."""
+    """``sensors`` checked: a SensorSet, or None for :data:`NOMINAL`.
+
+    Parameters
+    ----------
+    sensors : SensorSet or None
+        The hardware, or None for PilsenCUBE as designed.
+    name : str, optional
+        The argument's name, for the message.
+
+    Returns
+    -------
+    SensorSet
+        ``sensors``, or :data:`NOMINAL`.
+
+    Raises
+    ------
+    ValueError
+        If ``sensors`` is neither None nor a :class:`SensorSet`.
+
+    Examples
+    --------
+    >>> from pilsencube.sensors import NOMINAL, as_sensor_set
+    >>> as_sensor_set(None) is NOMINAL
+    True
+    """
     if sensors is None:
         return NOMINAL
     if not isinstance(sensors, SensorSet):
@@ -421,13 +744,23 @@ def hardware_covariance(derivatives, tolerances, sensors):
         relative scale), ``"offset"`` (per A or V), ``"exponent"``, and ``"tilt"`` (..., 2, 3F) with
         respect to its face's tilt along the two tangent axes (rad). Missing keys count as zero.
     tolerances : Tolerances
+        The rms of each hardware error (P, diagonal; a face's tilt shared by its channels).
     sensors : SensorSet
         Which channels are photodiodes and which face each is on.
 
     Returns
     -------
-    ndarray
-        The consider covariance's hardware part; add the noise's diagonal R for the readings' covariance.
+    ndarray, shape (..., 3F, 3F)
+        The consider covariance's hardware part, in the readings' units squared (A^2, V^2); add the
+        noise's diagonal R for the readings' covariance.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.sensors import NOMINAL, Tolerances, hardware_covariance
+    >>> cov = hardware_covariance({"scale": np.full(18, 1e-4)}, Tolerances.only(gain=0.02), NOMINAL)
+    >>> cov.shape, f"{np.sqrt(cov[0, 0]) * 1e6:.1f} uA"
+    ((18, 18), '2.0 uA')
     """
     f, n = sensors.n_faces, sensors.n_channels
     photo = np.arange(n) < 2 * f

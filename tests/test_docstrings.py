@@ -36,7 +36,6 @@ COMPLETE: set[str] = {
     "pilsencube.quantize",
     "pilsencube.reproduce",
     "pilsencube.sensors",
-    "pilsencube.sensors",
     "pilsencube.spectra",
     "pilsencube.thesis_data",
     "pilsencube.web",

@@ -2,6 +2,12 @@ import inspect
 
 import numpy as np
 import pytest
+from hypothesis import settings
+
+# Property tests draw the same examples on every run (the book's rule: seeded randomness everywhere), so a
+# failure is reproducible and CI does not pass or fail by the draw.
+settings.register_profile("seeded", derandomize=True)
+settings.load_profile("seeded")
 
 
 @pytest.fixture

@@ -172,10 +172,13 @@ elements = st.tuples(st.floats(0.0, 180.0), st.floats(0.0, 359.9999), st.floats(
 @ORBIT
 @given(elements, st.floats(-3.0, 3.0))
 def test_any_well_formed_tle_propagates_within_its_perigee_and_apogee(fields, days):
-    o = orbit.from_tle(*_tle(*fields))
-    r, v = o.state(o.epoch + np.timedelta64(int(days * 86400), "s"))
     a = (orbit.EARTH_GM_M3_S2 / (fields[5] * 2 * np.pi / 86400) ** 2) ** (1 / 3)
     e = round(fields[2] * 1e7) / 1e7
+    # The claim holds for orbits that last: a perigee in the atmosphere (16 rev/day at e = 0.03 dips to 83 km)
+    # is dragged and decays within days, beyond the few km of J2's short-period terms.
+    assume(a * (1 - e) - orbit.EARTH_RADIUS_M > 250e3)
+    o = orbit.from_tle(*_tle(*fields))
+    r, v = o.state(o.epoch + np.timedelta64(int(days * 86400), "s"))
     assert a * (1 - e) - 30e3 < np.linalg.norm(r) < a * (1 + e) + 30e3  # J2 and drag move it by a few km
     assert np.all(np.isfinite(v))
 

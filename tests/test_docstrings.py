@@ -26,6 +26,7 @@ COMPLETE: set[str] = {
     "pilsencube.constants",
     "pilsencube.detectors",
     "pilsencube.earth",
+    "pilsencube.electronics",
     "pilsencube.geometry",
     "pilsencube.likelihood",
     "pilsencube.lut",

@@ -17,7 +17,7 @@ from scipy.special import ndtr, wrightomega
 from . import detectors as det
 from . import thesis_data as td
 from .constants import BOLTZMANN_J_K, ELEMENTARY_CHARGE_C
-from .scene import Readings
+from .scene import Readings, Scene, simulate
 
 ROOM_K = 298.15
 #: The terms of a noise budget, rms volts at the preamplifier's input (see :meth:`Electronics.noise_terms`).
@@ -25,7 +25,24 @@ NOISE_TERMS = ("amplifier_voltage", "amplifier_current", "thermal", "shot", "det
 
 
 def thermal_voltage_V(temperature_K=ROOM_K):
-    """kT/q, V."""
+    """The thermal voltage kT/q.
+
+    Parameters
+    ----------
+    temperature_K : float or array_like, K, optional
+        Junction temperature; default 298.15 K (25 deg C).
+
+    Returns
+    -------
+    ndarray
+        kT/q in V, the shape of ``temperature_K``.
+
+    Examples
+    --------
+    >>> from pilsencube.electronics import thermal_voltage_V
+    >>> f"{thermal_voltage_V() * 1e3:.2f} mV"
+    '25.69 mV'
+    """
     return BOLTZMANN_J_K * np.asarray(temperature_K, dtype=float) / ELEMENTARY_CHARGE_C
 
 
@@ -45,6 +62,17 @@ class Preamp:
         Input bias current (LTC6079: up to 350 pA hot), a DC offset across the source resistance.
     offset_V : float
         Output offset added before the ADC (a reference), V.
+
+    References
+    ----------
+    Karel 2013, sec. 4 (the LTC6079 stage, eqs. (4.1)-(4.2)).
+
+    Examples
+    --------
+    >>> from pilsencube.electronics import Preamp
+    >>> stage = Preamp(gain=10.0, bandwidth_hz=1e3)
+    >>> f"{stage.noise_bandwidth_hz:.1f} Hz, {stage.voltage_noise_V_rtHz * 1e9:.0f} nV/rtHz"
+    '1570.8 Hz, 18 nV/rtHz'
     """
 
     gain: float
@@ -55,7 +83,40 @@ class Preamp:
 
     @classmethod
     def non_inverting(cls, r1_ohm, r2_ohm=td.R2_OHM, gbw_hz=td.GBW_HZ, **kwargs):
-        """Eq. (4.1)-(4.2): G = 1 + R2/R1, BW = GBW / G."""
+        """A non-inverting stage from its resistors: G = 1 + R2/R1, BW = GBW / G.
+
+        Parameters
+        ----------
+        r1_ohm : float
+            The resistor to ground, Ohm (> 0).
+        r2_ohm : float, optional
+            The feedback resistor, Ohm (>= 0); default the thesis's 330 kOhm.
+        gbw_hz : float, optional
+            The amplifier's gain-bandwidth product, Hz (> 0); default the LTC6079's 360 kHz.
+        **kwargs
+            The other fields of :class:`Preamp` (noise density V/rtHz, bias current A, offset V).
+
+        Returns
+        -------
+        Preamp
+            Gain and -3 dB bandwidth set by the resistors.
+
+        Raises
+        ------
+        ValueError
+            If ``r1_ohm`` or ``gbw_hz`` is not > 0, or ``r2_ohm`` < 0.
+
+        References
+        ----------
+        Karel 2013, eqs. (4.1)-(4.2).
+
+        Examples
+        --------
+        >>> from pilsencube.electronics import Preamp
+        >>> stage = Preamp.non_inverting(100e3)  # the thesis's photodiode stage
+        >>> f"G = {stage.gain:.1f}, BW = {stage.bandwidth_hz:.0f} Hz"
+        'G = 4.3, BW = 83721 Hz'
+        """
         if r1_ohm <= 0 or r2_ohm < 0 or gbw_hz <= 0:
             raise ValueError("r1_ohm and gbw_hz must be > 0, r2_ohm >= 0")
         gain = 1.0 + r2_ohm / r1_ohm
@@ -75,7 +136,27 @@ class Preamp:
 
 @dataclass(frozen=True)
 class ADC:
-    """A successive-approximation ADC with averaging (ADuC842: 12 bit, 0-2.5 V)."""
+    """A successive-approximation ADC with averaging (ADuC842: 12 bit, 0-2.5 V).
+
+    Parameters
+    ----------
+    bits : int, default 12
+        Resolution: codes 0 ... 2^bits - 1.
+    reference_V : float, default 2.5
+        Full scale, V.
+    samples : int, default 16
+        Conversions averaged into one reading.
+
+    References
+    ----------
+    Karel 2013, ch. 4 (the ADuC842's ADC, 16 samples averaged).
+
+    Examples
+    --------
+    >>> from pilsencube.electronics import ADC
+    >>> f"LSB {ADC().lsb_V * 1e6:.1f} uV, {ADC().quantization_rms_V * 1e6:.1f} uV rms"
+    'LSB 610.4 uV, 176.2 uV rms'
+    """
 
     bits: int = 12
     reference_V: float = 2.5
@@ -98,6 +179,22 @@ class Photodiode:
     ``saturation_current_A`` is chosen from the datasheet: for the BPW 21 its open-circuit voltage
     (400 mV at 1000 lx, where I_ph = 10 nA/lx x 1000 lx); for the EPD-365 its zero-bias shunt
     resistance (200 GOhm: I_s = n V_T / R_sh). ``shunt_ohm`` halves every +10 deg C from 25 deg C.
+
+    Parameters
+    ----------
+    saturation_current_A : float
+        The diode's saturation current I_s, A.
+    ideality : float, default 1.0
+        The ideality factor n.
+    shunt_ohm_25C : float, default inf
+        Zero-bias shunt resistance at 25 deg C, Ohm.
+
+    Examples
+    --------
+    >>> from pilsencube.electronics import THESIS_ELECTRONICS
+    >>> bpw = THESIS_ELECTRONICS.bpw.diode
+    >>> f"{bpw.open_circuit_voltage_V(10e-6) * 1e3:.0f} mV"  # 1000 lx: the datasheet's 400 mV
+    '400 mV'
     """
 
     saturation_current_A: float
@@ -105,7 +202,24 @@ class Photodiode:
     shunt_ohm_25C: float = np.inf
 
     def shunt_ohm(self, temperature_K=ROOM_K):
-        """Zero-bias shunt resistance at ``temperature_K`` (halves every +10 K)."""
+        """Zero-bias shunt resistance at ``temperature_K`` (halves every +10 K).
+
+        Parameters
+        ----------
+        temperature_K : float or array_like, K, optional
+            The diode's temperature; default 298.15 K.
+
+        Returns
+        -------
+        ndarray
+            R_sh in Ohm, the shape of ``temperature_K``.
+
+        Examples
+        --------
+        >>> from pilsencube.electronics import THESIS_ELECTRONICS
+        >>> f"{THESIS_ELECTRONICS.epd.diode.shunt_ohm(308.15) / 1e9:.0f} GOhm"
+        '100 GOhm'
+        """
         return self.shunt_ohm_25C * 2.0 ** (-(np.asarray(temperature_K) - ROOM_K) / 10.0)
 
     def loaded_voltage_V(self, photocurrent_A, load_ohm, temperature_K=ROOM_K):
@@ -113,6 +227,27 @@ class Photodiode:
 
         V = (I + I_s) R - n V_T omega(ln(I_s R / n V_T) + (I + I_s) R / n V_T); for small currents
         this is I R, and it clamps near the open-circuit voltage for large ones.
+
+        Parameters
+        ----------
+        photocurrent_A : float or array_like, A
+            The photocurrent I.
+        load_ohm : float
+            The load R, Ohm.
+        temperature_K : float, K, optional
+            The diode's temperature; default 298.15 K.
+
+        Returns
+        -------
+        ndarray
+            V in volts, the shape of ``photocurrent_A``.
+
+        Examples
+        --------
+        >>> from pilsencube.electronics import THESIS_ELECTRONICS
+        >>> bpw = THESIS_ELECTRONICS.bpw.diode
+        >>> f"{bpw.loaded_voltage_V(0.266e-3, 2200.0):.3f} V"  # I R would be 0.585 V
+        '0.447 V'
         """
         current = np.asarray(photocurrent_A, dtype=float)
         nvt = self.ideality * thermal_voltage_V(temperature_K)
@@ -121,7 +256,26 @@ class Photodiode:
         return np.real((current + i_s) * load_ohm - nvt * wrightomega(arg))
 
     def open_circuit_voltage_V(self, photocurrent_A, temperature_K=ROOM_K):
-        """n V_T ln(1 + I / I_s)."""
+        """The open-circuit voltage n V_T ln(1 + I / I_s).
+
+        Parameters
+        ----------
+        photocurrent_A : float or array_like, A
+            The photocurrent I.
+        temperature_K : float, K, optional
+            The diode's temperature; default 298.15 K.
+
+        Returns
+        -------
+        ndarray
+            V_oc in volts, the shape of ``photocurrent_A``.
+
+        Examples
+        --------
+        >>> from pilsencube.electronics import THESIS_ELECTRONICS
+        >>> f"{THESIS_ELECTRONICS.bpw.diode.open_circuit_voltage_V(1e-6) * 1e3:.0f} mV"
+        '341 mV'
+        """
         return (self.ideality * thermal_voltage_V(temperature_K)
                 * np.log1p(np.asarray(photocurrent_A) / self.saturation_current_A))
 
@@ -143,8 +297,10 @@ class Channel:
 
     Attributes
     ----------
-    detector : Detector
+    detector : pilsencube.detectors.Detector
+        The detector (its datasheet: NEP, responsivity).
     preamp : Preamp
+        The amplifier stage.
     topology : {"photovoltaic", "transimpedance", "thermopile"}
         "photovoltaic": the diode across ``load_ohm`` (the thesis's circuit: clamps near V_oc);
         "transimpedance": the diode held at zero bias, V = I * ``load_ohm`` (linear);
@@ -153,6 +309,19 @@ class Channel:
         R_in (photovoltaic) or the feedback resistor (transimpedance); the thermopile's own
         resistance R_TP for "thermopile".
     diode : Photodiode or None
+        The diode model (photovoltaic clamping, shunt resistance); None for the thermopile.
+
+    Raises
+    ------
+    ValueError
+        If ``topology`` is not one of the three or ``load_ohm`` is not > 0.
+
+    Examples
+    --------
+    >>> from pilsencube.electronics import THESIS_ELECTRONICS
+    >>> bpw = THESIS_ELECTRONICS.bpw
+    >>> bpw.topology, f"{bpw.load_ohm:.0f} Ohm", f"G = {bpw.preamp.gain:.1f}"
+    ('photovoltaic', '2200 Ohm', 'G = 4.3')
     """
 
     detector: det.Detector
@@ -171,6 +340,30 @@ class Channel:
         """Voltage at the preamp input for a photocurrent (A) or a thermopile output (V).
 
         ``ideal=True`` ignores the diode's forward conduction (the thesis's U = I R_in).
+
+        Parameters
+        ----------
+        signal : float or array_like
+            Photocurrent (A) or thermopile output (V).
+        temperature_K : float, K, optional
+            The diode's temperature; default 298.15 K.
+        ideal : bool, optional
+            True: U = I R, the diode's clamping ignored.
+
+        Returns
+        -------
+        ndarray
+            The preamp's input voltage, V, the shape of ``signal``.
+
+        References
+        ----------
+        Karel 2013, sec. 4 (worked example: U_sig = 0.266 mA x 2200 Ohm = 0.5852 V).
+
+        Examples
+        --------
+        >>> from pilsencube.electronics import THESIS_ELECTRONICS
+        >>> f"{THESIS_ELECTRONICS.bpw.input_voltage_V(0.266e-3, ideal=True):.4f} V"
+        '0.5852 V'
         """
         signal = np.asarray(signal, dtype=float)
         if self.topology == "thermopile":
@@ -180,7 +373,28 @@ class Channel:
         return self.diode.loaded_voltage_V(signal, self.load_ohm, temperature_K)
 
     def adc_voltage_V(self, signal, temperature_K=ROOM_K, ideal=False):
-        """Voltage the ADC would see, before clipping to its range."""
+        """Voltage the ADC would see, before clipping to its range: G times the input plus the offset.
+
+        Parameters
+        ----------
+        signal : float or array_like
+            Photocurrent (A) or thermopile output (V).
+        temperature_K : float, K, optional
+            The diode's temperature; default 298.15 K.
+        ideal : bool, optional
+            True: the diode's clamping ignored (:meth:`input_voltage_V`).
+
+        Returns
+        -------
+        ndarray
+            The ADC's input voltage, V, the shape of ``signal``.
+
+        Examples
+        --------
+        >>> from pilsencube.electronics import THESIS_ELECTRONICS
+        >>> f"{THESIS_ELECTRONICS.bpw.adc_voltage_V(0.1e-3):.4f} V"
+        '0.9459 V'
+        """
         return self.preamp.gain * self.input_voltage_V(signal, temperature_K, ideal) + self.preamp.offset_V
 
 
@@ -190,6 +404,27 @@ class Electronics:
 
     ``temperature_K`` is the electronics' temperature (noise, diode); ``dither`` adds Gaussian dither of
     half an LSB rms at the ADC input before each conversion.
+
+    Parameters
+    ----------
+    epd, bpw, tps : Channel
+        The three detectors' signal paths.
+    adc : ADC, optional
+        The converter they share; default the ADuC842's.
+    temperature_K : float, K, default 298.15
+        The electronics' temperature.
+    dither : bool, default False
+        Dither of LSB/2 rms before each conversion.
+
+    References
+    ----------
+    Karel 2013, ch. 4 and appendix D.1 (the circuit and its noise).
+
+    Examples
+    --------
+    >>> from pilsencube.electronics import THESIS_ELECTRONICS
+    >>> THESIS_ELECTRONICS.tps.topology, f"G = {THESIS_ELECTRONICS.tps.preamp.gain:.1f}"
+    ('thermopile', 'G = 403.4')
     """
 
     epd: Channel
@@ -200,6 +435,29 @@ class Electronics:
     dither: bool = False
 
     def channel(self, key):
+        """One detector's signal path.
+
+        Parameters
+        ----------
+        key : {"epd", "bpw", "tps"}
+            The detector.
+
+        Returns
+        -------
+        Channel
+            Its load, preamp and diode.
+
+        Raises
+        ------
+        ValueError
+            If ``key`` is not one of the three.
+
+        Examples
+        --------
+        >>> from pilsencube.electronics import THESIS_ELECTRONICS
+        >>> f"{THESIS_ELECTRONICS.channel('epd').load_ohm / 1e3:.0f} kOhm"
+        '100 kOhm'
+        """
         if key not in ("epd", "bpw", "tps"):
             raise ValueError(f"channel must be 'epd', 'bpw' or 'tps', got {key!r}")
         return getattr(self, key)
@@ -219,18 +477,40 @@ class Electronics:
         Parameters
         ----------
         key : {"epd", "bpw", "tps"}
-        current_A : array_like
-            Photocurrent (shot noise), A; ignored for the TPS.
-        temperature_K, samples, dither : optional
-            Noise temperature (default: the electronics'), averaging (default: the ADC's) and dither
-            (default: the electronics' setting).
+            The channel.
+        current_A : float or array_like, A
+            Photocurrent (shot noise); ignored for the TPS.
+        temperature_K : float, K, optional
+            Noise temperature; default the electronics'.
+        samples : int, optional
+            Conversions averaged; default the ADC's.
+        dither : bool, optional
+            Default the electronics' setting.
 
         Returns
         -------
         dict
             The :data:`NOISE_TERMS`, ``analog`` (their root sum of squares without the ADC), ``dither``
             (LSB/2 / G, or 0), ``total`` (the rms error of one averaged reading), ``single_sample`` (of one
-            conversion), ``noise_bandwidth_hz`` and ``samples``.
+            conversion), rms V at the preamp's input in the shape of ``current_A``;
+            ``noise_bandwidth_hz`` (Hz) and ``samples``.
+
+        Raises
+        ------
+        ValueError
+            If ``key`` is not a channel, ``temperature_K`` not > 0 or ``samples`` not a whole number >= 1.
+
+        References
+        ----------
+        Karel 2013, eqs. (4.3)-(4.6) and (4.11), appendix D.1: the thesis's budget, which this corrects
+        (noise-equivalent bandwidth, the NEP as a power, quantisation).
+
+        Examples
+        --------
+        >>> from pilsencube.electronics import THESIS_ELECTRONICS
+        >>> terms = THESIS_ELECTRONICS.noise_terms("bpw")
+        >>> f"{terms['total'] * 1e6:.2f} uV at {terms['noise_bandwidth_hz'] / 1e3:.1f} kHz"
+        '34.78 uV at 131.5 kHz'
         """
         channel = self.channel(key)
         t = self.temperature_K if temperature_K is None else temperature_K
@@ -285,6 +565,26 @@ class Electronics:
         Where the ADC clips, the reading no longer moves with the signal: it carries no information.
         A dark photodiode (no current) is the exception: it always converts the same offset, so its
         reading is that offset's expected code, quantisation included.
+
+        Parameters
+        ----------
+        readings : pilsencube.scene.Readings
+            Ideal readings: A, A, deg C.
+
+        Returns
+        -------
+        pilsencube.scene.Readings
+            The mean readback, A, A, deg C, the same shape.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from pilsencube.scene import Readings
+        >>> from pilsencube.electronics import THESIS_ELECTRONICS
+        >>> ideal = Readings(np.full(6, 1e-4), np.full(6, 1e-4), np.full(6, 20.0))
+        >>> back = THESIS_ELECTRONICS.mean_reading(ideal)
+        >>> f"BPW {back.bpw_A[0] * 1e3:.4f} mA, TPS {back.tps_C[0]:.1f} deg C"  # below 25 deg C clips at 0 V
+        'BPW 0.1000 mA, TPS 25.0 deg C'
         """
         epd, bpw, tps = self.mean_readback(readings.epd_A, readings.bpw_A,
                                            det.tps_output_for_temperature_V(readings.tps_C))
@@ -297,9 +597,25 @@ class Electronics:
         temperature reading and back would leave it), so no curve is inverted: the units maximum
         likelihood compares readings in (:func:`pilsencube.likelihood.measured`).
 
+        Parameters
+        ----------
+        epd_A, bpw_A : array_like, shape (..., F)
+            Photocurrents, A.
+        tps_V : array_like, shape (..., F)
+            Thermopile output voltages, V.
+
         Returns
         -------
-        epd_A, bpw_A, tps_V : ndarray
+        epd_A, bpw_A, tps_V : ndarray, shape (..., F)
+            The noise-free readback: A, A, V.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from pilsencube.electronics import THESIS_ELECTRONICS
+        >>> epd, bpw, tps = THESIS_ELECTRONICS.mean_readback(np.full(6, 1e-6), np.full(6, 1e-4), np.full(6, 1e-3))
+        >>> f"{bpw[0] * 1e3:.4f} mA, {tps[0] * 1e3:.3f} mV"
+        '0.1000 mA, 1.000 mV'
         """
         low, high = det.tps_output_range_V()
         out = []
@@ -329,6 +645,26 @@ class Electronics:
 
         :meth:`noise_terms`' total at the preamp's input, through the slope of the on-board conversion
         (1 / R for the photodiodes; the calibrated curve's dT/dV for the thermopile, at the reading).
+
+        Parameters
+        ----------
+        readings : pilsencube.scene.Readings
+            The readings the noise is evaluated at: A, A, deg C.
+
+        Returns
+        -------
+        pilsencube.scene.Readings
+            Rms noise of each reading, A, A, deg C, the same shape.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from pilsencube.scene import Readings
+        >>> from pilsencube.electronics import THESIS_ELECTRONICS
+        >>> ideal = Readings(np.full(6, 1e-4), np.full(6, 1e-4), np.full(6, 20.0))
+        >>> sigma = THESIS_ELECTRONICS.reading_sigma(ideal)
+        >>> f"BPW {sigma.bpw_A[0] * 1e9:.1f} nA, TPS {sigma.tps_C[0]:.3f} deg C"
+        'BPW 15.3 nA, TPS 0.019 deg C'
         """
         out = {}
         for key, field_name in (("epd", "epd_A"), ("bpw", "bpw_A"), ("tps", "tps_C")):
@@ -355,12 +691,30 @@ class Electronics:
 
         Parameters
         ----------
-        readings : pilsencube.Readings
+        readings : pilsencube.scene.Readings
+            Ideal readings: A, A, deg C.
         rng : numpy.random.Generator
+            The noise's random numbers (seeded for a reproducible draw).
 
         Returns
         -------
-        pilsencube.Readings
+        pilsencube.scene.Readings
+            The noisy, quantised readings, A, A, deg C, the same shape.
+
+        Raises
+        ------
+        ValueError
+            If ``rng`` is not a ``numpy.random.Generator``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from pilsencube.scene import Readings
+        >>> from pilsencube.electronics import THESIS_ELECTRONICS
+        >>> ideal = Readings(np.full(6, 1e-4), np.full(6, 1e-4), np.full(6, 20.0))
+        >>> noisy = THESIS_ELECTRONICS.read(ideal, np.random.default_rng(0))
+        >>> f"BPW {noisy.bpw_A[0] * 1e3:.3f} mA", noisy.tps_C.shape
+        ('BPW 0.100 mA', (6,))
         """
         if not isinstance(rng, np.random.Generator):
             raise ValueError("rng must be a numpy.random.Generator (numpy.random.default_rng(seed))")
@@ -399,11 +753,28 @@ def proposed_electronics(max_current_A, tps_range_V, bandwidth_hz=1e3, headroom=
     tps_range_V : (float, float)
         Thermopile output range to cover, V (negative below the sensor's temperature).
     bandwidth_hz : float
-        Bandwidth of every channel (C_f across R_f; an RC before the ADC for the TPS).
+        Bandwidth of every channel, Hz (C_f across R_f; an RC before the ADC for the TPS).
+    headroom : float, optional
+        Fraction of the ADC's full scale the ranges are mapped onto (centred).
+    adc : ADC, optional
+        The converter; default the ADuC842's.
 
     Returns
     -------
     Electronics
+        Transimpedance photodiode stages and an offset thermopile stage.
+
+    Raises
+    ------
+    ValueError
+        If ``tps_range_V`` is not (low, high) with high > low, or a maximum current is not > 0.
+
+    Examples
+    --------
+    >>> from pilsencube.electronics import proposed_electronics
+    >>> circuit = proposed_electronics({"epd": 1e-5, "bpw": 1e-3}, (-1e-3, 1e-3))
+    >>> circuit.bpw.topology, f"R_f = {circuit.bpw.load_ohm:.0f} Ohm", f"G_TPS = {circuit.tps.preamp.gain:.0f}"
+    ('transimpedance', 'R_f = 2250 Ohm', 'G_TPS = 1125')
     """
     low, high = tps_range_V
     if not high > low:
@@ -429,10 +800,13 @@ def digitise(adc_voltage_V, adc, analog_noise_V, rng, dither=False):
     Parameters
     ----------
     adc_voltage_V : ndarray
-        Noise-free voltage at the ADC input.
+        Noise-free voltage at the ADC input, V.
+    adc : ADC
+        The converter (bits, full scale, samples averaged).
     analog_noise_V : ndarray or float
-        Rms of the analog noise at the ADC input, one conversion (broadcast against the voltage).
+        Rms of the analog noise at the ADC input, one conversion, V (broadcast against the voltage).
     rng : numpy.random.Generator
+        The noise's random numbers.
     dither : bool
         Add Gaussian dither of LSB/2 rms before each conversion.
 
@@ -440,6 +814,13 @@ def digitise(adc_voltage_V, adc, analog_noise_V, rng, dither=False):
     -------
     ndarray
         Mean code (0 ... 2^bits - 1) over the samples, same shape as ``adc_voltage_V``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.electronics import ADC, digitise
+    >>> digitise(np.array([1.0]), ADC(), 1e-4, np.random.default_rng(0)).tolist()  # 1 V / 610.4 uV
+    [1638.0]
     """
     v = np.asarray(adc_voltage_V, dtype=float)[..., None]
     sigma = np.asarray(analog_noise_V, dtype=float)[..., None]
@@ -465,11 +846,27 @@ def averaged_reading_rms_V(noise_V, samples, lsb_V):
     noise_V : array_like
         Rms of the Gaussian noise at the ADC input, V (>= 0).
     samples : int
+        Conversions averaged.
     lsb_V : float
+        The ADC's step, V.
 
     Returns
     -------
     ndarray or float, the shape of ``noise_V``
+        The reading's rms error, V.
+
+    Raises
+    ------
+    ValueError
+        If a ``noise_V`` is negative (or NaN).
+
+    Examples
+    --------
+    >>> from pilsencube.electronics import averaged_reading_rms_V
+    >>> round(averaged_reading_rms_V(0.0, 16, 1.0), 4)  # no noise: LSB / sqrt(12), averaging or not
+    0.2887
+    >>> round(averaged_reading_rms_V(2.0, 16, 1.0), 4)  # sqrt((4 + 1/12) / 16)
+    0.5052
     """
     s = np.asarray(noise_V, dtype=float) / lsb_V
     if not np.all(s >= 0):
@@ -501,6 +898,26 @@ def expected_code(adc_voltage_V, noise_V, adc):
     """Mean code of a steady input with Gaussian noise (rms ``noise_V`` at the ADC), clipped to the range.
 
     Sum over the codes of k P(code = k): exact where :func:`digitise` draws independent conversions.
+
+    Parameters
+    ----------
+    adc_voltage_V : float or array_like
+        Noise-free voltage at the ADC input, V.
+    noise_V : float
+        Rms of the Gaussian noise at the ADC input, V.
+    adc : ADC
+        The converter.
+
+    Returns
+    -------
+    ndarray
+        The mean code (0 ... 2^bits - 1, not a whole number), the shape of ``adc_voltage_V``.
+
+    Examples
+    --------
+    >>> from pilsencube.electronics import ADC, expected_code
+    >>> float(expected_code(1.0, 1e-6, ADC()))
+    1638.0
     """
     v = np.asarray(adc_voltage_V, dtype=float) / adc.lsb_V
     s = max(float(noise_V) / adc.lsb_V, 1e-300)
@@ -512,7 +929,26 @@ def expected_code(adc_voltage_V, noise_V, adc):
 
 
 def code_to_adc_voltage_V(code, adc):
-    """Centre of the mean code's voltage interval."""
+    """Centre of the mean code's voltage interval: (code + 1/2) LSB.
+
+    Parameters
+    ----------
+    code : float or array_like
+        A (mean) code.
+    adc : ADC
+        The converter.
+
+    Returns
+    -------
+    ndarray
+        The ADC input voltage, V, the shape of ``code``.
+
+    Examples
+    --------
+    >>> from pilsencube.electronics import ADC, code_to_adc_voltage_V
+    >>> f"{code_to_adc_voltage_V(1638, ADC()):.5f} V"
+    '1.00006 V'
+    """
     return (np.asarray(code) + 0.5) * adc.lsb_V
 
 
@@ -525,10 +961,35 @@ def electronics_for(readings, bandwidth_hz=1e3, margin=0.05, adc=ADC()):
     circuit must be; a thermopile range of one value is widened by ``margin`` of that value (at least
     1 uV) at both ends.
 
+    Parameters
+    ----------
+    readings : pilsencube.scene.Readings
+        Ideal readings of any batch shape: A, A, deg C.
+    bandwidth_hz : float, optional
+        Every channel's bandwidth, Hz.
+    margin : float, optional
+        Relative margin above the brightest current and around the thermopile's range.
+    adc : ADC, optional
+        The converter; default the ADuC842's.
+
+    Returns
+    -------
+    Electronics
+        :func:`proposed_electronics` for those ranges.
+
     Raises
     ------
     ValueError
         For ``readings`` that are not Readings or an empty batch (nothing to size for).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.scene import Readings
+    >>> from pilsencube.electronics import electronics_for
+    >>> circuit = electronics_for(Readings(np.full(6, 1e-5), np.full(6, 1e-4), np.full(6, 20.0)))
+    >>> circuit.bpw.topology, f"R_f = {circuit.bpw.load_ohm / 1e3:.1f} kOhm"
+    ('transimpedance', 'R_f = 21.4 kOhm')
     """
     if not isinstance(readings, Readings):
         raise ValueError(f"readings must be a pilsencube.Readings, got {type(readings).__name__}")
@@ -548,7 +1009,5 @@ def electronics_for(readings, bandwidth_hz=1e3, margin=0.05, adc=ADC()):
 @lru_cache(maxsize=1)
 def _normal_incidence_sun_A():
     """The EPD's and the BPW's current with the Sun at normal incidence and no Earth in view, A."""
-    from .scene import Scene, simulate  # noqa: PLC0415 (scene imports electronics' Readings users)
-
     face_on = simulate(Scene(sun=[1.0, 0.0, 0.0], nadir=[-1.0, 0.0, 0.0], albedo=0.0, earth_temperature_K=1.0))
     return {"epd": float(face_on.epd_A[0]), "bpw": float(face_on.bpw_A[0])}

@@ -20,7 +20,7 @@ calibration pins it: the normals' mean rotation from the design (the least-squar
 spans (a stiff penalty in the normal equations). The calibrated frame is therefore the sensors' mean
 frame; to compare calibrated normals with true ones, take that rotation out of the truth first
 (:func:`common_rotation`). Other combinations are weakly seen (a thermopile's normal, from the broad
-Earth disk alone) and stay close to their prior; :attr:`Calibration.sigma` says how well each was found.
+Earth disk alone) and stay close to their prior; ``Calibration.sigma`` says how well each was found.
 
 References
 ----------
@@ -81,11 +81,11 @@ class Calibration:
     sigma : dict
         Per channel, (3F,) arrays: ``"scale"`` (relative), ``"offset"`` (A or V), ``"normal_deg"`` (the rms
         angle of the normal's uncertainty, deg); NaN where the parameter was not estimated.
-    scenes : pilsencube.Scene
+    scenes : pilsencube.Scene, shape (N,)
         Each sample's fitted Sun, nadir, albedo and Earth temperature.
-    chi2 : ndarray
-        Each sample's chi-square at the end.
-    used : ndarray of bool
+    chi2 : ndarray, shape (N,)
+        Each sample's chi-square at the end (N samples, the readings' batch flattened).
+    used : ndarray of bool, shape (N,)
         The samples the last iteration used (the others: chi-square per channel above
         :data:`OUTLIER_CHI2_PER_CHANNEL`).
     iterations : int
@@ -286,6 +286,7 @@ def calibrate(readings, electronics=None, tolerances=None, altitude_km=600.0, se
         Each sample's first guess; default the vector estimate (the Sun behind the Earth where the
         photodiodes see none), albedo 0.30 and 288 K.
     model : {"physical"}
+        The forward model that predicts the readings.
 
     Returns
     -------

@@ -30,7 +30,7 @@ class Estimate:
         ``"BPWalbedo"``, ``"TPSalbedo"``) -> int codes, shape (..., 6), 31 for a face not used
         (Karel 2013, sec. 5.3.4); empty for the other methods.
     sun_error_kind : ndarray of int, shape (..., 6), or None
-        Thesis method: 0 none, 1 "at least", 2 "at most" (:data:`SUN_ERROR_NONE`, ...), for faces that
+        Thesis method: 0 none, 1 "at least", 2 "at most" (``SUN_ERROR_NONE``, ...), for faces that
         see the Earth but were not used for it (Karel 2013, flow chart E.3).
     sun_error_deg : ndarray, shape (..., 6), deg, or None
         The angle of that report.

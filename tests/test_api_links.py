@@ -19,8 +19,6 @@ ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 # A notebook listed here fails the module-link check, strictly, until its links land.
 NOT_YET = {
-    "05_azimuth_elevation.ipynb": "being rewritten for speed (issue 23 item 5); its links come after",
-    "06_limits.ipynb": "being rewritten for speed (issue 23 item 5); its links come after",
     "07_explorer.ipynb": "being rewritten for speed (issue 23 item 5); its links come after",
 }
 # Called by every chapter's import cell to set up the figures: not what a chapter is about.

@@ -71,10 +71,11 @@ def test_c_header_compiles_and_matches_python(tmp_path, rule, rng):
     source = tmp_path / "check.c"
     source.write_text(C_PROGRAM)
     exe = tmp_path / "check"
-    subprocess.run(["gcc", "-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror", "-I", str(tmp_path), str(source), "-o", str(exe)],
-                   check=True, capture_output=True, text=True)
+    subprocess.run(["gcc", "-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror", "-I", str(tmp_path), str(source),
+                    "-o", str(exe)], check=True, capture_output=True, text=True)
     vectors, _ = _random_vectors(rng, 3000)
-    run = subprocess.run([str(exe)], input="\n".join(f"{int(v):x}" for v in vectors), capture_output=True, text=True, check=True)
+    run = subprocess.run([str(exe)], input="\n".join(f"{int(v):x}" for v in vectors), capture_output=True, text=True,
+                         check=True)
     lines = run.stdout.split("\n")
     np.testing.assert_array_equal(np.array(lines[:1024], dtype=int), lut.to_cdeg(lut.azimuth_table_deg(rule)).ravel())
     np.testing.assert_array_equal(np.array(lines[1024:1044], dtype=int), lut.to_cdeg(lut.elevation_table_deg()))
@@ -129,7 +130,8 @@ static unsigned long check(unsigned long v, unsigned long bad)
     long az = ok ? az_ref[(v >> 10) & 0xFFFFFu] : PC_UNDEFINED;
     long el = ok ? el_ref[side_lit(v)][v & 1023u] : PC_UNDEFINED;
     if (pc_azimuth_cdeg((uint32_t)v) != az || pc_elevation_cdeg((uint32_t)v) != el) {
-        if (bad < 5) printf("0x%08lX %ld %ld\n", v, (long)pc_azimuth_cdeg((uint32_t)v), (long)pc_elevation_cdeg((uint32_t)v));
+        if (bad < 5) printf("0x%08lX %ld %ld\n", v, (long)pc_azimuth_cdeg((uint32_t)v),
+                            (long)pc_elevation_cdeg((uint32_t)v));
         return 1;
     }
     return 0;

@@ -73,7 +73,7 @@ def site(request, tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def page(site, browser):
+def page(site, browser):  # noqa: F811  (the fixture imported from test_book)
     page = browser.new_page()
     foreign, errors = [], []
 
@@ -112,12 +112,14 @@ def _nan(x):
 @pytest.fixture(scope="module")
 def comparison(page):
     settings = random_settings(N_SETTINGS)
-    rows = [{k: (v[i].item() if hasattr(v[i], "item") else v[i]) for k, v in settings.items()} for i in range(N_SETTINGS)]
+    rows = [{k: (v[i].item() if hasattr(v[i], "item") else v[i]) for k, v in settings.items()}
+            for i in range(N_SETTINGS)]
     js = page.evaluate("rows => document.querySelector('[data-pilsencube-explorer]').explorer.evaluateMany(rows)", rows)
     scene, _ = body_scene(*(settings[k] for k in ("sun_az_deg", "sun_el_deg", "yaw_deg", "pitch_deg", "roll_deg",
                                                      "altitude_km")))
-    py = {"sun": scene.sun, "nadir": scene.nadir, "epd_A": np.empty((N_SETTINGS, 6)), "bpw_A": np.empty((N_SETTINGS, 6)),
-          "tps_C": np.empty((N_SETTINGS, 6)), "codes": {n: np.empty((N_SETTINGS, 6), int) for n in NAMES},
+    py = {"sun": scene.sun, "nadir": scene.nadir, "epd_A": np.empty((N_SETTINGS, 6)),
+          "bpw_A": np.empty((N_SETTINGS, 6)), "tps_C": np.empty((N_SETTINGS, 6)),
+          "codes": {n: np.empty((N_SETTINGS, 6), int) for n in NAMES},
           "estimate": np.full((N_SETTINGS, 4), np.nan), "thresholds": [None] * N_SETTINGS}
     for model in ("thesis", "physical"):
         rows_m = np.flatnonzero(settings["model"] == model)
@@ -133,7 +135,8 @@ def comparison(page):
                 py["codes"][n][row] = codes[n]
         for method in ("thesis", "vector"):
             rows_mm = np.flatnonzero((settings["model"] == model) & (settings["method"] == method))
-            sub = Readings(epd_A=py["epd_A"][rows_mm], bpw_A=py["bpw_A"][rows_mm], tps_C=py["tps_C"][rows_mm], model=model)
+            sub = Readings(epd_A=py["epd_A"][rows_mm], bpw_A=py["bpw_A"][rows_mm], tps_C=py["tps_C"][rows_mm],
+                           model=model)
             e = estimate(sub, method=method, model=model, altitude_km=settings["altitude_km"][rows_mm])
             py["estimate"][rows_mm] = np.stack([e.sun_az, e.sun_el, e.earth_az, e.earth_el], -1)
     return settings, js, py
@@ -185,7 +188,8 @@ def test_readings(comparison):
             ok = err <= tol[f]
             bright = np.max(np.abs(py[f]), axis=-1, keepdims=True) + 1e-30
             report[f] = (float(np.max(np.where((settings["model"] == "physical")[:, None], err / bright, 0))),
-                         float(np.max(np.where((settings["model"] == "thesis")[:, None], err / (np.abs(py[f]) + 1e-30), 0))))
+                         float(np.max(np.where((settings["model"] == "thesis")[:, None],
+                                               err / (np.abs(py[f]) + 1e-30), 0))))
         assert np.all(ok), f"{f}: {np.sum(~ok)} readings outside the tolerance; worst {report[f]}"
     print("reading agreement (physical, thesis):", report)
 
@@ -249,7 +253,8 @@ def test_codes_and_unique_vectors(comparison):
     print(f"codes differ in {differ[thesis].sum()} of {thesis.sum()} thesis-model settings and "
           f"{differ[~thesis].sum()} of {(~thesis).sum()} physical-model settings; each difference has a threshold "
           f"between the two readings (or a tie in the face choice): {not unexplained.any()}")
-    assert not unexplained.any(), f"codes differ with no threshold between the readings: settings {np.flatnonzero(unexplained)[:10]}"
+    assert not unexplained.any(), \
+        f"codes differ with no threshold between the readings: settings {np.flatnonzero(unexplained)[:10]}"
     assert differ[thesis].sum() <= 2
     assert differ[~thesis].sum() <= 0.1 * (~thesis).sum()
     for i in np.flatnonzero(~differ):
@@ -284,7 +289,8 @@ def test_estimates(comparison):
     assert ok[vector_thesis].mean() >= 0.99, np.flatnonzero(vector_thesis & ~ok)[:10]
     vector_physical = (settings["method"] == "vector") & (settings["model"] == "physical")
     close = same_nan.all(-1) & (np.nan_to_num(diff, nan=99).max(-1) < 0.5)
-    print(f"vector estimator, physical model: {close[vector_physical].mean():.3f} of {vector_physical.sum()} within 0.5 deg; "
+    print(f"vector estimator, physical model: {close[vector_physical].mean():.3f} of {vector_physical.sum()} "
+          "within 0.5 deg; "
           f"median {np.nanmedian(diff[vector_physical]):.3g} deg")
     assert close[vector_physical].mean() >= 0.95
 
@@ -387,7 +393,8 @@ def test_data_weight_and_shapes():
     kernel = data["models"]["physical"]["albedo_kernel"]
     assert kernel["int16"]["shape"] == [3, KERNEL_GRID["n_rho"], KERNEL_GRID["n_u"], KERNEL_GRID["n_psi"],
                                         KERNEL_GRID["n_harmonics"]]
-    assert data["models"]["physical"]["earth_view"]["values"]["shape"] == [EARTH_VIEW_GRID[k] for k in ("n_rho", "n_u", "n_phi")]
+    assert data["models"]["physical"]["earth_view"]["values"]["shape"] == [EARTH_VIEW_GRID[k]
+                                                                           for k in ("n_rho", "n_u", "n_phi")]
     assert len(model_data_json(("thesis",)).encode()) < 60 * 1024
 
 

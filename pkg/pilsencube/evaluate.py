@@ -513,5 +513,6 @@ def orbit_pipeline_timing(orbit_, t, attitude=orbit.nadir_pointing, method="vect
         times.append(time.perf_counter())
         best = {stage: min(best[stage], b - a) for stage, a, b in zip(ORBIT_STAGES, times[:-1], times[1:])}
     total = sum(best.values())
-    return {"stages_s": best, "total_s": total, "ratio_to_simulate": total / best["simulate"], "samples": int(np.size(t)),
-            "attitude_error_deg": orbit.attitude_error_deg(rotation, held), "eclipsed": scenes.eclipsed}
+    return {"stages_s": best, "total_s": total, "ratio_to_simulate": total / best["simulate"],
+            "samples": int(np.size(t)), "attitude_error_deg": orbit.attitude_error_deg(rotation, held),
+            "eclipsed": scenes.eclipsed}

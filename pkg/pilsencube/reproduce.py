@@ -35,7 +35,7 @@ ERRATUM_PATTERN = re.compile(r"see erratum (E\d+)")
 
 #: Record groups in the thesis's order: name prefix -> the part of the thesis it reproduces.
 GROUPS = {
-    "ch2/": "Chapter 2: the Sun and the Earth as sources",
+    "ch2/": "Thesis ch. 2: the Sun and the Earth as sources",
     "B.1/": "Appendix B.1: the TPS 230 datasheet",
     "sec3.2/": "Section 3.2: detector areas",
     "C.1/": "Table C.1: photocurrents",
@@ -54,8 +54,8 @@ GROUPS = {
     "sec5.3.4/": "Sections 5.3.4-5.3.5: codes and tables",
     "sec5.3.5/": "Sections 5.3.4-5.3.5: codes and tables",
     "C.3/": "Table C.3: the elevation table",
-    "D.5/": "Script D.5 and chapter 6: the algorithm's printed results",
-    "ch6/": "Script D.5 and chapter 6: the algorithm's printed results",
+    "D.5/": "Script D.5 and thesis ch. 6: the algorithm's printed results",
+    "ch6/": "Script D.5 and thesis ch. 6: the algorithm's printed results",
 }
 
 
@@ -1275,7 +1275,7 @@ def attitude_records():
     list of Record
         ``C.3/<code>``: Table C.3's elevations against :func:`c3_elevation_from_bins` (deg, to 0.05 deg);
         ``D.5/<variable>``: the thesis's printed azimuths and elevations (deg) against
-        :func:`pilsencube.estimate` on script D.5's inputs (typos fixed); ``ch6/``: chapter 6's Sun error
+        :func:`pilsencube.estimate` on script D.5's inputs (typos fixed); ``ch6/``: thesis ch. 6's Sun error
         bounds, which cannot be recomputed (NaN).
 
     References
@@ -1386,7 +1386,7 @@ def reproduce():
         does not print (``D.6/``), chapter 4's noise (``eq4.*``, ``ch4.1/``, ``ch4.2/``) and Table C.2
         (``C.2/<column>/<angle>``) with the thesis's own convention, chapter 5's lighting, worked examples,
         codes and table sizes (``sec5.*``), Table C.3 as printed against the quantiser bins (``C.3/<code>``),
-        script D.5's printed result (``D.5/``) and chapter 6's example (``ch6/``). Every record that does
+        script D.5's printed result (``D.5/``) and thesis ch. 6's example (``ch6/``). Every record that does
         not agree has a note naming its erratum; no two notes are the same.
 
     References

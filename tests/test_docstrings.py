@@ -36,6 +36,7 @@ COMPLETE: set[str] = {
     "pilsencube.plotting",
     "pilsencube.quantize",
     "pilsencube.reproduce",
+    "pilsencube.scene",
     "pilsencube.sensors",
     "pilsencube.spectra",
     "pilsencube.thesis_data",

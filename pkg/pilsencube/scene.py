@@ -19,6 +19,7 @@ from .geometry import FACE_NORMALS, as_float_array, as_unit_vectors
 from .sensors import FAULT_KINDS, as_sensor_set
 from .spectra import am0_spectrum
 
+#: The forward models: the physical one (spectra, angular responses, the Earth's cap) and the thesis's tables.
 MODELS = ("physical", "thesis")
 READING_FIELDS = ("epd_A", "bpw_A", "tps_C")
 FACE_SWEEP_SOURCES = ("sun", "albedo", "earth")
@@ -46,9 +47,29 @@ class Scene:
     albedo : array_like, default 0.30
         Lambertian albedo of the Earth, in [0, 1] (physical model only; the thesis's column has 0.3 built in).
     earth_temperature_K : array_like, default 288
-        Blackbody temperature of the Earth's emission (physical model; the thesis's D.4 uses 288 K).
+        Blackbody temperature of the Earth's emission, K, in [1, 2000] (physical model; the thesis's D.4
+        uses 288 K).
 
     All fields are broadcast to the batch shape ``scene.shape``.
+
+    Raises
+    ------
+    ValueError
+        If a direction is not a finite non-zero 3-vector, a scalar field not finite or out of its range,
+        or the fields do not broadcast to one batch shape.
+
+    References
+    ----------
+    Karel 2013, ch. 5 (the Sun's and the Earth's directions in the body frame).
+
+    Examples
+    --------
+    >>> from pilsencube.scene import Scene
+    >>> scene = Scene(sun=[[2.0, 0.0, 0.0]] * 4, nadir=[0.0, 0.0, -1.0])
+    >>> scene.shape, scene.sun[0].tolist(), float(scene.altitude_km[0])
+    ((4,), [1.0, 0.0, 0.0], 600.0)
+    >>> bool(scene.eclipsed.any())
+    False
     """
 
     sun: np.ndarray
@@ -105,7 +126,24 @@ class Scene:
         return in_eclipse(self.sun, self.nadir, self.altitude_km)
 
     def reshape(self, *shape):
-        """The same scenes with another batch shape."""
+        """The same scenes with another batch shape.
+
+        Parameters
+        ----------
+        *shape : int
+            The new batch shape (as ``numpy.reshape``; its size must be the batch's).
+
+        Returns
+        -------
+        Scene
+            The same scenes, batch shape ``shape``.
+
+        Examples
+        --------
+        >>> from pilsencube.scene import Scene
+        >>> Scene(sun=[[1.0, 0.0, 0.0]] * 6, nadir=[0.0, 0.0, -1.0]).reshape(2, 3).shape
+        (2, 3)
+        """
         return Scene(**{f.name: getattr(self, f.name).reshape(shape + getattr(self, f.name).shape[len(self.shape):])
                         for f in fields(self)})
 
@@ -125,6 +163,9 @@ class Readings:
         (:class:`pilsencube.sensors.SensorSet`); the three fields share one shape.
     tps_C : array_like, shape (..., 6)
         TPS 230 apparent temperature of faces 1..6, deg C (>= -273.15).
+    model : {"physical", "thesis"} or None
+        The forward model that made the readings (set by :func:`simulate`; ``None`` for readings from
+        elsewhere). :func:`pilsencube.estimate` uses the same model unless told otherwise.
 
     Raises
     ------
@@ -132,10 +173,19 @@ class Readings:
         Naming the field: not real numbers (strings, datetimes and masked values are refused), not
         finite, shapes that differ or do not end in 6, currents beyond :data:`MAX_READING_A` (no
         photodiode of the cube makes them: a wrong unit, or telemetry gone bad), temperatures below
-        absolute zero.
-    model : {"physical", "thesis"} or None
-        The forward model that made the readings (set by :func:`simulate`; ``None`` for readings from
-        elsewhere). :func:`pilsencube.estimate` uses the same model unless told otherwise.
+        absolute zero; or a ``model`` not one of the two.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.scene import Readings
+    >>> readings = Readings(np.zeros((3, 6)), np.full((3, 6), 1e-4), np.full((3, 6), 20.0))
+    >>> readings.shape, readings.model
+    ((3,), None)
+    >>> Readings(np.zeros(6), np.full(6, 2.0), np.zeros(6))
+    Traceback (most recent call last):
+    ...
+    ValueError: bpw_A must be within +-1 A (a photodiode in full sunlight makes about 1 mA at most), got 2
     """
 
     epd_A: np.ndarray
@@ -182,6 +232,7 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True, sen
     Parameters
     ----------
     scene : Scene
+        Batch shape ``S``: where the Sun and the Earth are.
     model : {"physical", "thesis"}
         ``"thesis"``: Table C.1 (pchip between its 5 deg rows) for the photodiodes, the Sun's column by
         its angle of incidence and the albedo column by the face's angle from nadir, applied in full
@@ -193,8 +244,8 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True, sen
         plus D.3's weighting for the Sun (:func:`pilsencube.detectors.thesis_tps_temperature_C`).
         ``"physical"``: the AM0 spectrum through each detector's spectral and angular response;
         albedo integrated over the sunlit part of the visible cap (Lambertian;
-        :func:`pilsencube.earth.cap_integrals`, within 0.5 % of the brightest face of a converged integral); the TPS's filtered
-        radiant power from the Earth (blackbody), space, the Sun and the albedo, minus its own
+        :func:`pilsencube.earth.cap_integrals`, within 0.5 % of the brightest face of a converged integral);
+        the TPS's filtered radiant power from the Earth (blackbody), space, the Sun and the albedo, minus its own
         emission at 25 deg C, through the calibrated output curve back to an apparent temperature.
     noise : Electronics, optional
         ``None`` (default): ideal readings. An :class:`pilsencube.electronics.Electronics` (e.g.
@@ -223,7 +274,28 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True, sen
     Returns
     -------
     Readings
-        Arrays of shape ``scene.shape + (6,)`` (``(F,)`` for a sensor head of F faces).
+        Arrays of shape ``scene.shape + (6,)`` (``(F,)`` for a sensor head of F faces): A, A, deg C.
+
+    Raises
+    ------
+    ValueError
+        If ``scene`` is not a Scene, ``model`` not one of :data:`MODELS`, ``noise`` not an Electronics,
+        random faults come without ``rng``, or a non-nominal ``sensors`` with ``model="thesis"``.
+
+    References
+    ----------
+    Karel 2013, eqs. (3.1)-(3.3), Table C.1 and scripts D.2-D.4 (the thesis model); ASTM E-490 (AM0).
+
+    Examples
+    --------
+    >>> from pilsencube.scene import Scene, simulate
+    >>> scene = Scene(sun=[1.0, 0.0, 0.0], nadir=[0.0, 0.0, -1.0])  # the Sun face-on on face 1
+    >>> thesis = simulate(scene, model="thesis")
+    >>> f"BPW 1: {thesis.bpw_A[0] * 1e3:.3f} mA, EPD 1: {thesis.epd_A[0] * 1e6:.2f} uA"  # Table C.1, 0 deg
+    'BPW 1: 1.170 mA, EPD 1: 6.18 uA'
+    >>> physical = simulate(scene)
+    >>> physical.bpw_A.shape, f"BPW 1: {physical.bpw_A[0] * 1e3:.3f} mA"
+    ((6,), 'BPW 1: 1.153 mA')
     """
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a pilsencube.Scene, got {type(scene).__name__}")
@@ -268,13 +340,32 @@ def _check_sensor_model(model):
 
 
 def fault_levels(sensors, electronics=None):
-    """Each channel's reading of zero signal, of the bottom and of the top of its range, (3F,) each, in
-    A / A / V (signal units).
+    """Each channel's reading of zero signal, of the bottom and of the top of its range: what faults read.
 
     With ``electronics``: its noise-free readback of no signal (a dark photodiode converts its offset;
     a thermopile's 0 V may lie outside the range its stage was sized for, and reads as the nearer end)
     and of the ADC's zero and full scale; without: zero, zero, and the Sun at normal incidence on the
     detector (the thermopile: its output for that Sun).
+
+    Parameters
+    ----------
+    sensors : pilsencube.sensors.SensorSet
+        The hardware (its number of faces F).
+    electronics : pilsencube.electronics.Electronics or None, optional
+        The circuit; None: ideal readings.
+
+    Returns
+    -------
+    zero, low, high : ndarray, shape (3F,) each
+        In signal units: A for the photodiodes, V for the thermopiles.
+
+    Examples
+    --------
+    >>> from pilsencube.sensors import NOMINAL
+    >>> from pilsencube.scene import fault_levels
+    >>> zero, low, high = fault_levels(NOMINAL)
+    >>> high.shape, f"BPW full scale {high[6] * 1e3:.3f} mA"
+    ((18,), 'BPW full scale 1.144 mA')
     """
     f = sensors.n_faces
     if electronics is not None:
@@ -341,10 +432,32 @@ def tps_without_sun_C(tps_C, sun, model="physical"):
     sun : array_like, shape (..., 3)
         Unit vectors to the Sun in the body frame; a row of NaN: no Sun (readings returned as they are).
     model : {"physical", "thesis"}
+        The forward model the readings come from.
 
     Returns
     -------
     ndarray, shape broadcast of ``tps_C`` and ``sun``'s batch + (6,)
+        The thermopiles' readings without the Sun, deg C.
+
+    Raises
+    ------
+    ValueError
+        If ``model`` is not one of :data:`MODELS`, or the shapes are not (..., 6) and (..., 3).
+
+    References
+    ----------
+    Karel 2013, script D.3 (the Sun's term of the thesis model).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.scene import Scene, simulate, tps_without_sun_C
+    >>> scene = Scene(sun=[0.6, 0.0, 0.8], nadir=[0.0, 0.0, -1.0])
+    >>> readings = simulate(scene)
+    >>> np.round(readings.tps_C[[0, 5]], 1).tolist()  # face 1 in the Sun, face 6 on the Earth
+    [-64.4, 14.2]
+    >>> np.round(tps_without_sun_C(readings.tps_C, scene.sun)[[0, 5]], 1).tolist()
+    [-65.4, 14.2]
     """
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, got {model!r}")
@@ -375,7 +488,9 @@ def albedo_A(scene, model="physical", tabulated=False):
     Parameters
     ----------
     scene : Scene
+        Batch shape ``S``.
     model : {"physical", "thesis"}
+        The forward model.
     tabulated : bool
         Physical model: the albedo kernel interpolated in a table of the cap integrals at the batch's
         altitude (:func:`pilsencube.earth.interpolate_albedo_kernel`; built once per altitude and kept)
@@ -385,6 +500,25 @@ def albedo_A(scene, model="physical", tabulated=False):
     Returns
     -------
     epd_A, bpw_A : ndarray, shape ``scene.shape + (6,)``
+        The EPD's and the BPW's albedo currents, A.
+
+    Raises
+    ------
+    ValueError
+        If ``scene`` is not a Scene, ``model`` not one of :data:`MODELS`, or ``tabulated=True`` with more
+        than one altitude in the batch.
+
+    References
+    ----------
+    Karel 2013, eq. (3.2) and Table C.1's albedo columns (the thesis model).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.scene import Scene, albedo_A
+    >>> epd, bpw = albedo_A(Scene(sun=[0.6, 0.0, 0.8], nadir=[0.0, 0.0, -1.0]))
+    >>> np.round(bpw * 1e3, 4).tolist()  # mA; face 6 faces the Earth, face 5 away from it
+    [0.0629, 0.0579, 0.0529, 0.0579, 0.0, 0.2107]
     """
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a pilsencube.Scene, got {type(scene).__name__}")
@@ -421,11 +555,13 @@ def detector_signals(scene, model="physical", earths=None, sensors=None, cube_te
     Parameters
     ----------
     scene : Scene
+        Batch shape ``S``.
     model : {"physical", "thesis"}
+        The forward model.
     earths : (albedo, earth_temperature_K), optional
         Arrays of shape (V,) + scene.shape: the same geometry seen with V other Earths, from one cap
-        quadrature (the thesis model ignores them). The result gets that leading axis.
-
+        quadrature (the thesis model ignores them): albedo (1) and temperature (K). The result gets that
+        leading axis.
     sensors : pilsencube.sensors.SensorSet, optional
         The hardware (default PilsenCUBE as designed); its faults are left out (they act on readings,
         :func:`simulate`). Physical model only unless nominal.
@@ -436,6 +572,19 @@ def detector_signals(scene, model="physical", earths=None, sensors=None, cube_te
     -------
     ndarray, shape ``scene.shape + (18,)`` (``(V,) + scene.shape + (18,)`` with ``earths``)
         EPD 1-6 (A), BPW 1-6 (A), TPS 1-6 (V); 3F channels for a sensor head of F faces.
+
+    Raises
+    ------
+    ValueError
+        If ``scene`` is not a Scene, ``model`` not one of :data:`MODELS`, or a non-nominal ``sensors`` with
+        ``model="thesis"``.
+
+    Examples
+    --------
+    >>> from pilsencube.scene import Scene, detector_signals
+    >>> signals = detector_signals(Scene(sun=[1.0, 0.0, 0.0], nadir=[0.0, 0.0, -1.0]))
+    >>> signals.shape, f"TPS 1: {signals[12] * 1e3:.3f} mV"
+    ((18,), 'TPS 1: -1.298 mV')
     """
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a pilsencube.Scene, got {type(scene).__name__}")
@@ -483,7 +632,29 @@ def face_sweep(angle_deg, source="sun", model="physical", altitude_km=DEFAULT_AL
     Returns
     -------
     Readings
-        Shape ``angle_deg.shape + (6,)``; face 1 is index 0 of the last axis.
+        Shape ``angle_deg.shape + (6,)``; face 1 is index 0 of the last axis. A, A, deg C.
+
+    Raises
+    ------
+    ValueError
+        If ``source`` is not one of the three, ``angle_deg`` not finite within [0, 180], or a scene field
+        does not broadcast to ``angle_deg``.
+
+    References
+    ----------
+    Karel 2013, Table C.1 (currents against the angle of incidence) and script D.4 (the Earth's
+    apparent temperature against the angle).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pilsencube.scene import face_sweep
+    >>> np.round(face_sweep([0.0, 30.0, 60.0]).bpw_A[:, 0] * 1e3, 3).tolist()  # mA, the Sun
+    [1.144, 0.956, 0.482]
+    >>> float(np.round(face_sweep(0.0, source="albedo", model="thesis").bpw_A[0] * 1e3, 3))  # Table C.1
+    0.266
+    >>> float(np.round(face_sweep(0.0, source="earth", model="thesis").tps_C[0], 2))  # script D.4's curve
+    13.78
     """
     if source not in FACE_SWEEP_SOURCES:
         raise ValueError(f"source must be one of {FACE_SWEEP_SOURCES}, got {source!r}")
@@ -494,7 +665,8 @@ def face_sweep(angle_deg, source="sun", model="physical", altitude_km=DEFAULT_AL
         try:
             np.broadcast_shapes(angle.shape, np.shape(value))
         except ValueError:
-            raise ValueError(f"{name} of shape {np.shape(value)} does not broadcast to angle_deg's {angle.shape}") from None
+            raise ValueError(
+                f"{name} of shape {np.shape(value)} does not broadcast to angle_deg's {angle.shape}") from None
     theta = np.radians(angle)
     toward = np.stack([np.cos(theta), np.zeros_like(theta), np.sin(theta)], axis=-1)
     toward[np.abs(toward) < 1e-12] = 0.0  # cos(90 deg) exactly 0, not 6e-17
@@ -518,7 +690,8 @@ def _blocked(scene, compute, extras=(), block=None):
     if int(np.prod(scene.shape)) <= block:
         return compute(scene, *extras)
     size = int(np.prod(scene.shape))
-    flat = Scene._trusted(**{f.name: getattr(scene, f.name).reshape((size,) + getattr(scene, f.name).shape[len(scene.shape):])
+    flat = Scene._trusted(**{f.name: getattr(scene, f.name).reshape((size,)
+                                                                    + getattr(scene, f.name).shape[len(scene.shape):])
                              for f in fields(scene)})
     extras = [np.reshape(e, (len(e), size)) for e in extras]
     parts = [compute(_slice(flat, start, block), *(e[:, start:start + block] for e in extras))

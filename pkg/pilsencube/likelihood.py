@@ -419,8 +419,9 @@ def fisher_covariance(jac, sigma):
     >>> cov = fisher_covariance(np.array([[2.0, 0.0], [0.0, 1.0], [0.0, 0.0]]), [0.1, 0.1, 0.1])
     >>> np.round(np.sqrt(np.diagonal(cov)), 3).tolist()
     [0.05, 0.1]
-    >>> bool(np.isnan(fisher_covariance(np.array([[1.0, 0.0]]), [1.0])).all(axis=0)[1])
-    True
+    >>> blind = fisher_covariance(np.array([[1.0, 0.0]]), [0.5])  # the reading does not see unknown 2
+    >>> np.diagonal(blind).tolist()
+    [0.25, nan]
     """
     weighted = jac / np.asarray(sigma, dtype=float)[..., None]
     fisher = np.swapaxes(weighted, -1, -2) @ weighted

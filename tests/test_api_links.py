@@ -19,7 +19,6 @@ ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 # A notebook listed here fails the module-link check, strictly, until its links land.
 NOT_YET = {
-    "07_explorer.ipynb": "being rewritten for speed (issue 23 item 5); its links come after",
 }
 # Called by every chapter's import cell to set up the figures: not what a chapter is about.
 PLUMBING = {"book_style": ("pilsencube.plotting",)}

@@ -36,6 +36,8 @@ TABLE_BLOCK = 16384
 class Scene:
     """Where the Sun and the Earth are, seen from the cube, for a batch of any shape.
 
+    All fields are broadcast to the batch shape ``scene.shape``.
+
     Parameters
     ----------
     sun : array_like, shape (..., 3)
@@ -49,8 +51,6 @@ class Scene:
     earth_temperature_K : array_like, default 288
         Blackbody temperature of the Earth's emission, K, in [1, 2000] (physical model; the thesis's D.4
         uses 288 K).
-
-    All fields are broadcast to the batch shape ``scene.shape``.
 
     Raises
     ------

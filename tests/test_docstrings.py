@@ -17,6 +17,7 @@ MODULES = sorted(m.name for m in pkgutil.walk_packages(pilsencube.__path__, "pil
 COMPLETE: set[str] = {
     "pilsencube.attitude",
     "pilsencube.attitude.common",
+    "pilsencube.attitude.least_squares",
     "pilsencube.attitude.ml",
     "pilsencube.attitude.onboard",
     "pilsencube.attitude.thesis",
@@ -27,6 +28,7 @@ COMPLETE: set[str] = {
     "pilsencube.detectors",
     "pilsencube.earth",
     "pilsencube.electronics",
+    "pilsencube.evaluate",
     "pilsencube.geometry",
     "pilsencube.likelihood",
     "pilsencube.lut",

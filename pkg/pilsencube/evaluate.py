@@ -17,7 +17,30 @@ angular_error_deg = angle_between_deg
 
 
 def fibonacci_sphere(n):
-    """``n`` nearly uniform unit vectors (the golden-angle spiral), shape (n, 3)."""
+    """``n`` nearly uniform unit vectors on the sphere (the golden-angle spiral).
+
+    Parameters
+    ----------
+    n : int
+        Number of directions, a whole number >= 1.
+
+    Returns
+    -------
+    ndarray, shape (n, 3)
+        Unit vectors, z running from near +1 to near -1 in equal steps of 2/n.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not a whole number >= 1.
+
+    Examples
+    --------
+    >>> from pilsencube.evaluate import fibonacci_sphere
+    >>> v = fibonacci_sphere(100)
+    >>> v.shape, round(float(np.linalg.norm(v, axis=-1).max()), 6)
+    ((100, 3), 1.0)
+    """
     if int(n) != n or n < 1:
         raise ValueError("n must be a whole number >= 1")
     i = np.arange(n) + 0.5
@@ -28,7 +51,29 @@ def fibonacci_sphere(n):
 
 
 def uniform_scenes(n, rng, altitude_km=600.0):
-    """Sun directions on a Fibonacci sphere, nadir directions drawn uniformly (seeded), ``n`` scenes."""
+    """``n`` scenes: Sun directions on a Fibonacci sphere, nadir directions drawn uniformly (seeded).
+
+    Parameters
+    ----------
+    n : int
+        Number of scenes, >= 1.
+    rng : numpy.random.Generator
+        Draws the nadir directions (isotropic Gaussian vectors, normalised).
+    altitude_km : float, km
+        Every scene's altitude; albedo and Earth temperature are the Scene's defaults.
+
+    Returns
+    -------
+    Scene
+        Batch shape (n,).
+
+    Examples
+    --------
+    >>> from pilsencube.evaluate import uniform_scenes
+    >>> scenes = uniform_scenes(50, np.random.default_rng(0))
+    >>> scenes.shape, float(scenes.altitude_km.flat[0])
+    ((50,), 600.0)
+    """
     nadir = as_unit_vectors(rng.normal(size=(n, 3)))
     return Scene(sun=fibonacci_sphere(n), nadir=nadir, altitude_km=altitude_km)
 
@@ -72,6 +117,15 @@ def error_study(scene, model="physical", method="vector", *, tables=None, electr
     ValueError
         With ``electronics`` but no ``rng``; ``fit`` naming something other than "albedo" and
         "earth_temperature_K", or given with a method other than "ml".
+
+    Examples
+    --------
+    >>> from pilsencube.evaluate import error_study, summary, uniform_scenes
+    >>> study = error_study(uniform_scenes(50, np.random.default_rng(0)))  # ideal readings
+    >>> study["sun_error_deg"].shape
+    (50,)
+    >>> print(f"{summary(study, 'sun')['median']:.3f} deg")
+    0.008 deg
     """
     if electronics is not None and rng is None:
         raise ValueError("error_study with electronics needs rng (a numpy.random.Generator) for the noise draws")
@@ -116,6 +170,19 @@ def summary(study, body):
         ``median``, ``p95``, ``max``: deg, over the scenes where the estimate is determined (NaN if
         none is); ``undetermined``: fraction (0...1) of the counted scenes whose estimate is NaN (NaN
         if no scene counts).
+
+    Raises
+    ------
+    ValueError
+        If ``body`` is neither "sun" nor "earth".
+
+    Examples
+    --------
+    >>> from pilsencube.evaluate import summary
+    >>> study = {"earth_error_deg": np.array([1.0, 2.0, np.nan, 4.0]), "eclipsed": np.zeros(4, bool)}
+    >>> s = summary(study, "earth")
+    >>> print(f"median {s['median']:.1f} deg, max {s['max']:.1f} deg, {s['undetermined']:.0%} undetermined")
+    median 2.0 deg, max 4.0 deg, 25% undetermined
     """
     if body not in ("sun", "earth"):
         raise ValueError(f"body must be 'sun' or 'earth', got {body!r}")
@@ -150,6 +217,15 @@ def median_ci(values, level=0.95):
     tuple of float
         ``(low, high)``, the values' unit; ``(nan, nan)`` for fewer than 6 finite values at 95 %
         (no pair of order statistics covers the median that often).
+
+    Raises
+    ------
+    ValueError
+        If ``level`` is not strictly between 0 and 1.
+
+    References
+    ----------
+    W. J. Conover, *Practical Nonparametric Statistics*, 3rd ed., Wiley, 1999, sec. 3.2.
 
     Examples
     --------
@@ -187,6 +263,17 @@ def exact_rule_azel(direction):
     -------
     az_deg, el_deg : ndarray, shape (...)
         What the rules give, deg.
+
+    References
+    ----------
+    Karel 2013, sec. 5.3.2 (the rules that combine the faces' angles into azimuth and elevation).
+
+    Examples
+    --------
+    >>> from pilsencube.evaluate import exact_rule_azel
+    >>> az, el = exact_rule_azel([1.0, 1.0, 0.0])  # between faces +X and +Y, in the equator
+    >>> print(f"az {float(az):.1f} deg, el {float(el):.1f} deg")
+    az 45.0 deg, el 0.0 deg
     """
     cosines = as_unit_vectors(direction) @ FACE_NORMALS.T
     return apply_rules(cosines > 1e-12, np.degrees(np.arcsin(np.clip(cosines, 0, 1))))
@@ -204,6 +291,16 @@ def exact_rule_azimuth_error_deg(az_deg, el_deg):
     -------
     ndarray
         Rule azimuth minus true azimuth, wrapped to [-180, 180) deg; NaN where the rules give none.
+
+    References
+    ----------
+    Karel 2013, sec. 5.3.2.
+
+    Examples
+    --------
+    >>> from pilsencube.evaluate import exact_rule_azimuth_error_deg
+    >>> print(f"{float(exact_rule_azimuth_error_deg(30.0, 10.0)):.2f} deg")
+    -0.50 deg
     """
     az_deg = np.asarray(az_deg, dtype=float)
     rule_az, _ = exact_rule_azel(azel_to_vector(az_deg, el_deg))
@@ -229,6 +326,14 @@ class Bound:
         The bound on the covariance of the ``parameters`` (rad^2 for the angles; albedo; K^2).
     parameters : tuple of str
         Names from :data:`pilsencube.likelihood.PARAMETERS`.
+
+    Examples
+    --------
+    >>> import pilsencube as pc
+    >>> from pilsencube.evaluate import crlb  # what makes a Bound
+    >>> bound = crlb(pc.Scene(sun=[1.0, 0.5, 0.3], nadir=[0.0, 0.0, -1.0]))
+    >>> bound.parameters[4:], bound.covariance.shape  # albedo and Earth temperature unknown
+    (('albedo', 'earth_temperature_K'), (6, 6))
     """
 
     sun_deg: np.ndarray
@@ -249,7 +354,9 @@ def crlb(scene, model="physical", electronics=None, albedo=None, earth_temperatu
     Parameters
     ----------
     scene : Scene
+        The true scenes, any batch shape (...).
     model : {"physical", "thesis"}
+        The forward model whose Jacobian is taken.
     electronics : Electronics, optional
         The circuit behind the detectors; default the proposed one sized for these scenes
         (:func:`pilsencube.electronics.electronics_for` their ideal readings; photodiodes that no scene
@@ -279,7 +386,21 @@ def crlb(scene, model="physical", electronics=None, albedo=None, earth_temperatu
     Raises
     ------
     ValueError
-        If ``scene`` is not a Scene, ``electronics`` not an Electronics, or a known value out of range.
+        If ``scene`` is not a Scene, ``electronics`` not an Electronics, ``tolerances`` not a
+        Tolerances, or a known value out of range.
+
+    References
+    ----------
+    S. M. Kay, *Fundamentals of Statistical Signal Processing: Estimation Theory*, Prentice Hall,
+    1993, ch. 3 (the bound, for a vector parameter too).
+
+    Examples
+    --------
+    >>> import pilsencube as pc
+    >>> from pilsencube.evaluate import crlb
+    >>> bound = crlb(pc.Scene(sun=[1.0, 0.5, 0.3], nadir=[0.0, 0.0, -1.0]))
+    >>> print(f"Sun {float(bound.sun_deg):.4f} deg, Earth {float(bound.earth_deg):.3f} deg")
+    Sun 0.0042 deg, Earth 0.031 deg
     """
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a pilsencube.Scene, got {type(scene).__name__}")
@@ -352,6 +473,7 @@ def estimator_table(scene, electronics, methods=("thesis", "onboard", "vector", 
     electronics : Electronics or None
         The circuit that reads the detectors (``None``: ideal readings).
     methods : sequence of str
+        Estimators (:func:`pilsencube.estimate`'s ``method``), one row each, in this order.
     model : {"physical", "thesis"}
         The forward model that makes the readings (and that every estimator assumes).
     rng : numpy.random.Generator
@@ -378,7 +500,17 @@ def estimator_table(scene, electronics, methods=("thesis", "onboard", "vector", 
     Raises
     ------
     ValueError
-        For an empty batch of scenes (no medians, no cost per scene), or ``electronics`` without ``rng``.
+        For an empty batch of scenes (no medians, no cost per scene), ``electronics`` without ``rng``,
+        ``scene`` not a Scene, ``electronics`` not an Electronics, or a ``bound`` not of these scenes.
+
+    Examples
+    --------
+    >>> from pilsencube.evaluate import estimator_table, uniform_scenes
+    >>> rows = estimator_table(uniform_scenes(8, np.random.default_rng(1)), None, methods=("vector",))
+    >>> [row["method"] for row in rows]
+    ['vector', 'bound']
+    >>> print(f"{rows[0]['sun']['median']:.3f} deg")
+    0.007 deg
     """
     if electronics is not None and rng is None:
         raise ValueError("estimator_table with electronics needs rng (a numpy.random.Generator)")
@@ -436,15 +568,28 @@ def assumption_study(readings, scene, method, name, values, **fixed):
     scene : Scene
         The truth.
     method : str
+        Estimator (:func:`pilsencube.estimate`'s ``method``).
     name : {"altitude_km", "albedo", "earth_temperature_K"}
         The assumption that is varied; the others are told as in ``fixed`` (default: the estimator's).
     values : sequence of float
+        The values told, in the unit of ``name`` (km; 0...1; K).
+    **fixed
+        Further keyword arguments of :func:`pilsencube.estimate`, the same for every value.
 
     Returns
     -------
     dict
         ``sun``, ``earth``: median angular error (deg) of the determined scenes for each value (NaN if
         none is; sunlit scenes for the Sun); ``sun_undetermined``, ``earth_undetermined``: fractions.
+
+    Examples
+    --------
+    >>> import pilsencube as pc
+    >>> from pilsencube.evaluate import assumption_study, uniform_scenes
+    >>> scenes = uniform_scenes(50, np.random.default_rng(0))  # albedo 0.30
+    >>> out = assumption_study(pc.simulate(scenes), scenes, "vector", "albedo", [0.2, 0.3])
+    >>> [f"{e:.2f} deg" for e in out["earth"]]  # told the wrong albedo, then the true one
+    ['0.20 deg', '0.10 deg']
     """
     lit = ~scene.eclipsed
     out = {"sun": [], "earth": [], "sun_undetermined": [], "earth_undetermined": []}
@@ -484,12 +629,49 @@ def orbit_pipeline_timing(orbit_, t, attitude=orbit.nadir_pointing, method="vect
     :func:`pilsencube.estimate`, e.g. for ``method="ml"`` the circuit and the unknowns:
     ``{"electronics": circuit, "albedo": None, "earth_temperature_K": None}``.
 
+    Parameters
+    ----------
+    orbit_ : pilsencube.orbit.CircularOrbit or pilsencube.orbit.TLEOrbit
+        The orbit flown.
+    t : array_like of numpy.datetime64, shape (N,)
+        The sample times (UTC).
+    attitude : callable
+        ``attitude(orbit_, t)`` -> body-from-inertial rotations, shape (N, 3, 3); default
+        :func:`pilsencube.orbit.nadir_pointing`.
+    method : str
+        Estimator (:func:`pilsencube.estimate`'s ``method``).
+    electronics : pilsencube.electronics.Electronics, optional
+        Read the detectors through this circuit; ``None``: ideal readings.
+    seed : int
+        Seed of the noise draws (with ``electronics``).
+    repeats : int
+        Each stage's time is the fastest of this many runs.
+    told_altitude : {"mean", "each"}
+        The altitude the estimator is told: the orbit's mean (rounded to 1 km) or each sample's, km.
+    estimate_options : dict, optional
+        Further keyword arguments of :func:`pilsencube.estimate`.
+
     Returns
     -------
     dict
         ``stages_s`` (stage -> s), ``total_s``, ``ratio_to_simulate`` (total over the simulate stage),
-        ``samples``, and from the last run ``attitude_error_deg`` (N, 3) (:func:`pilsencube.orbit.attitude_error_deg`)
-        and ``eclipsed`` (N,).
+        ``samples``, and from the last run ``attitude_error_deg`` (N, 3)
+        (:func:`pilsencube.orbit.attitude_error_deg`) and ``eclipsed`` (N,).
+
+    Raises
+    ------
+    ValueError
+        If ``told_altitude`` is neither "mean" nor "each".
+
+    Examples
+    --------
+    >>> from pilsencube.evaluate import ORBIT_STAGES, orbit_pipeline_timing
+    >>> from pilsencube.orbit import CircularOrbit, time_range
+    >>> start = np.datetime64("2026-06-21T12:00")
+    >>> orbit = CircularOrbit(600.0, 97.8, 67.5, start)
+    >>> timing = orbit_pipeline_timing(orbit, time_range(start, 600.0, 60.0))  # 10 min, every minute
+    >>> timing["samples"], timing["attitude_error_deg"].shape, list(timing["stages_s"]) == list(ORBIT_STAGES)
+    (10, (10, 3), True)
     """
     if told_altitude not in ("mean", "each"):
         raise ValueError(f"told_altitude must be 'mean' or 'each', got {told_altitude!r}")

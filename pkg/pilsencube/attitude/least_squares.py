@@ -124,6 +124,7 @@ CORNERS = np.array([[x, y, z] for x in (1, -1) for y in (1, -1) for z in (1, -1)
 #: iterations, then the :data:`KEPT_STARTS` cheapest of each scene go on.
 SCREEN_ITERATIONS = 6
 RETRY_COST = 0.01
+#: How many of a retried scene's screened starts (the cheapest) are fitted to the end.
 KEPT_STARTS = 2
 #: Stage 1 finds the basin: its scenes stop at steps below this, rad.
 SCREEN_STOP_RAD = 1e-7
@@ -144,15 +145,55 @@ def _basin_then_refine(params, rows, observed, brightest, tolerances, model, ass
 
 def least_squares_estimate(readings, model="physical", altitude_km=DEFAULT_ALTITUDE_KM, albedo=EARTH_ALBEDO,
                            earth_temperature_K=EARTH_TEMPERATURE_K, iterations=12):
-    """See :func:`pilsencube.estimate` (method="least_squares"); the assumed scene's values are scalars here.
+    """The Sun's and the Earth's directions whose predicted readings best match all 18, in least squares.
 
-    Two stages from the vector estimate: each reading scaled by its detector's brightest value (finds
+    What :func:`pilsencube.estimate` runs for ``method="least_squares"``; the assumed scene's values are
+    scalars here. Two stages from the vector estimate: each reading scaled by its detector's brightest value (finds
     the basin), then by relative tolerances (see ``_tolerances``: the faces at grazing incidence settle
     the details), ``iterations`` each, every scene stopping on its own once its steps are negligible
     (:data:`STOP_STEP_RAD`). Scenes that fit leaves unexplained try the cube's eight corners as Suns
     (see :data:`SCREEN_ITERATIONS`) and keep whichever fit explains the readings best. Cost: a few ms a
     scene (about a hundred forward-model evaluations) where the vector estimate's start explains the
     readings, some four times that where the corners are tried.
+
+    Parameters
+    ----------
+    readings : pilsencube.Readings
+        The 18 readings of each scene (``epd_A``, ``bpw_A``: A; ``tps_C``: deg C), shape (..., 6) each.
+    model : {"physical", "thesis"}
+        The forward model fitted to the readings (:func:`pilsencube.simulate`).
+    altitude_km : float, km
+        Altitude the estimator assumes (default :data:`pilsencube.constants.DEFAULT_ALTITUDE_KM`).
+    albedo : float
+        Earth's albedo the estimator assumes, 0...1.
+    earth_temperature_K : float, K
+        Earth's effective temperature the estimator assumes.
+    iterations : int
+        Levenberg-Marquardt iterations of each stage, at most.
+
+    Returns
+    -------
+    pilsencube.Estimate
+        ``sun_az``, ``sun_el``, ``earth_az``, ``earth_el`` (deg, the readings' batch shape; NaN where
+        undetermined), ``method="least_squares"``, ``consistent`` (bool: the 18 residuals' sum of
+        squares, in tolerances, is at most 18) and ``per_detector["cost"]`` (that sum).
+
+    References
+    ----------
+    F. L. Markley and J. L. Crassidis, *Fundamentals of Spacecraft Attitude Determination and
+    Control*, Springer, 2014 (nonlinear least squares for attitude). The forward model: Karel 2013,
+    eqs. (3.1)-(3.3) and Table C.1.
+
+    Examples
+    --------
+    >>> import pilsencube as pc
+    >>> from pilsencube.attitude.least_squares import least_squares_estimate
+    >>> readings = pc.simulate(pc.Scene(sun=[1.0, 0.5, 0.3], nadir=[0.0, 0.0, -1.0]))
+    >>> e = least_squares_estimate(readings)  # true Sun: az 26.57 deg, el 15.02 deg
+    >>> print(f"Sun az {float(e.sun_az):.2f} deg, el {float(e.sun_el):.2f} deg; Earth el {float(e.earth_el):.1f} deg")
+    Sun az 26.57 deg, el 15.02 deg; Earth el -90.0 deg
+    >>> bool(e.consistent), e.method
+    (True, 'least_squares')
     """
     assumed = {"altitude_km": altitude_km, "albedo": albedo, "earth_temperature_K": earth_temperature_K}
     curves = model_curves(model, **assumed)

@@ -148,3 +148,9 @@ def test_pages_workflow_publishes_the_pdf_beside_the_html(workflow):
     assert any(re.search(r"(^|\s)make pdf(\s|$)", run) for run in runs), "no step runs `make pdf`"
     assert "_build/html/pilsencube-book.pdf" in (ROOT / "Makefile").read_text()
     assert "href=\"../pilsencube-book.pdf\"" in (ROOT / "book" / "intro.md").read_text()
+
+
+def test_readme_names_every_make_target_a_reader_runs():
+    readme = (ROOT / "README.md").read_text()
+    for target in ("make book", "make test", "make pdf", "make student", "make lab"):
+        assert target in readme, f"the README does not say what `{target}` does"

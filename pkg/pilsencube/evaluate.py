@@ -225,7 +225,7 @@ def median_ci(values, level=0.95):
 
     References
     ----------
-    W. J. Conover, *Practical Nonparametric Statistics*, 3rd ed., Wiley, 1999, sec. 3.2.
+    Conover, W. J., *Practical Nonparametric Statistics*, 3rd ed., Wiley, 1999, sec. 3.2.
 
     Examples
     --------
@@ -391,7 +391,7 @@ def crlb(scene, model="physical", electronics=None, albedo=None, earth_temperatu
 
     References
     ----------
-    S. M. Kay, *Fundamentals of Statistical Signal Processing: Estimation Theory*, Prentice Hall,
+    Kay, S. M., *Fundamentals of Statistical Signal Processing: Estimation Theory*, Prentice Hall,
     1993, ch. 3 (the bound, for a vector parameter too).
 
     Examples

@@ -180,7 +180,7 @@ def least_squares_estimate(readings, model="physical", altitude_km=DEFAULT_ALTIT
 
     References
     ----------
-    F. L. Markley and J. L. Crassidis, *Fundamentals of Spacecraft Attitude Determination and
+    Markley, F. L. and Crassidis, J. L., *Fundamentals of Spacecraft Attitude Determination and
     Control*, Springer, 2014 (nonlinear least squares for attitude). The forward model: Karel 2013,
     eqs. (3.1)-(3.3) and Table C.1.
 

@@ -76,3 +76,12 @@ def test_docstrings_hold_no_bare_substitution(module):
 
     bad = [(name, m.group(0)) for name, text in texts for m in SUBSTITUTION.finditer(prose(text))]
     assert not bad, f"{module}: bare |...| (write ``|x|``): {bad[:5]}"
+
+
+@pytest.mark.parametrize("module", MODULES)
+def test_module_docstrings_have_no_section_headings(module):
+    # A module docstring's "Examples" or "References" heading becomes a section with a label of that name on
+    # its API page, and two of them stop the build ("duplicate label"): a module says it in a sentence.
+    doc = importlib.import_module(module).__doc__ or ""
+    headings = re.findall(r"^\s*(\w[\w ]*)\n\s*-{3,}\s*$", doc, flags=re.M)
+    assert not headings, f"{module}: section headings in the module docstring: {headings}"

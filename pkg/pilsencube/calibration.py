@@ -22,8 +22,8 @@ frame; to compare calibrated normals with true ones, take that rotation out of t
 (:func:`common_rotation`). Other combinations are weakly seen (a thermopile's normal, from the broad
 Earth disk alone) and stay close to their prior; ``Calibration.sigma`` says how well each was found.
 
-References
-----------
+Sources:
+
 Springmann, J. C. and Cutler, J. W., "On-orbit calibration of photodiodes for attitude determination",
 Journal of Guidance, Control, and Dynamics 37 (6), 2014, doi:10.2514/1.G000116.
 """

@@ -23,8 +23,8 @@ coefficient of responsivity (1/K) and ``T_cube`` the cube's temperature (a per-s
 :class:`Tolerances` gives the rms of each error over built cubes, and :meth:`SensorSet.perturbed` draws
 one built cube. Faults (:data:`FAULT_KINDS`) are per channel, as Basilisk's coarse Sun sensor has them.
 
-References
-----------
+Sources:
+
 Basilisk astrodynamics framework, ``coarseSunSensor`` module (AVS Lab, University of Colorado): the
 Kelly-factor / cosine-exponent angular response and the fault kinds CSSFAULT_OFF, CSSFAULT_STUCK_CURRENT,
 CSSFAULT_STUCK_MAX, CSSFAULT_STUCK_RAND, CSSFAULT_RAND.

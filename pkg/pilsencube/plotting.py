@@ -6,6 +6,7 @@ book's multi-panel and computed figures, below the panels) build a figure sized 
 """
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib import patheffects
 from matplotlib.colors import LogNorm
 from matplotlib.ticker import MaxNLocator
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
@@ -616,7 +617,9 @@ def draw_cube(ax, colors=None, sun=None, nadir=None, earth_radius_deg=None, rota
         v = np.asarray(vec, float) @ r.T
         v = v / np.linalg.norm(v)
         ax.quiver(0, 0, 0, *(1.4 * v), color=color, lw=2, arrow_length_ratio=0.12)
-        ax.text(*(1.55 * v), label, color=color)
+        # A dark halo: the orange "Sun" is read over yellow (sunlit) faces too.
+        ax.text(*(1.55 * v), label, color=color, weight="bold", zorder=11,
+                path_effects=[patheffects.withStroke(linewidth=2.5, foreground="0.15")])
     if nadir is not None and earth_radius_deg is not None:
         ax.plot(*earth_edge(np.asarray(nadir, float) @ r.T, earth_radius_deg).T, color="tab:blue", lw=1, alpha=0.6)
     lim = 1.2

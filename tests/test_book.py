@@ -175,7 +175,11 @@ def test_page_renders_cleanly(server, browser, page_path):
     if broken:
         problems.append(f"images not loaded: {broken}")
 
-    text = page.inner_text("body")
+    # A traceback is an error on the page, unless it is the expected output of a docstring's Example (a doctest
+    # block of the API reference, showing what a bad argument raises).
+    text = page.evaluate("""() => { const copy = document.body.cloneNode(true);
+                                    copy.querySelectorAll('.doctest').forEach(e => e.remove());
+                                    return copy.textContent; }""")
     if "Traceback (most recent call last)" in text:
         problems.append("a Python traceback is on the page")
     outputs = " ".join(page.locator(".cell_output").all_inner_texts())

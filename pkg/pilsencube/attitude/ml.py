@@ -355,6 +355,8 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
         test passed) and ``per_detector["chi2"]``; ``faulty`` (with ``reject_faults``): the channels left
         out of each scene's fit.
 
+    Notes
+    -----
     With ``tolerances`` the readings' covariance is the consider covariance R + J_c P J_c^T
     (:func:`pilsencube.likelihood.consider_whitening`): J_c each reading's derivative with respect to its
     channel's hardware parameters (:func:`pilsencube.likelihood.hardware_derivatives`), P the

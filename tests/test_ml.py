@@ -193,3 +193,31 @@ def test_a_channel_the_assumed_hardware_marks_faulty_is_left_out():
     assert np.mean(np.isnan(told["healthy"])) > 0.9
     assert np.mean(np.isfinite(told["faulty"])) > 0.9
     assert np.nanmedian(told["faulty"]) < 0.05
+
+
+def test_eclipsed_earth_is_determined_and_its_sigma_covers():
+    """Behind the Earth's disk the Sun lights no ground in view and moves the readings only through the cap
+    quadrature's azimuths (up to several thermopile noise rms): that bounded spread is in the dark scenes'
+    weights, twice, and the held Sun's linearised columns are left out. Once they grew nadir's 1-sigma past
+    UNDETERMINED_DEG (an undetermined Earth); without the spread the errors overran their 1-sigma."""
+    from pilsencube import likelihood
+    from pilsencube.attitude.ml import _shadow_spread
+    from pilsencube.earth import angular_radius_rad
+    rng = np.random.default_rng(41)
+    n = 80
+    nadir = evaluate.uniform_scenes(n, rng).nadir
+    basis = likelihood.tangent_basis(nadir)
+    angle = angular_radius_rad(600.0) * np.sqrt(rng.uniform(0.0, 0.8, n))[:, None]
+    turn = rng.uniform(0.0, 2 * np.pi, n)[:, None]
+    sun = np.cos(angle) * nadir + np.sin(angle) * (np.cos(turn) * basis[:, 0] + np.sin(turn) * basis[:, 1])
+    scenes = pc.Scene(sun=sun, nadir=nadir, earth_temperature_K=rng.uniform(268.0, 308.0, n))
+    assert np.all(scenes.eclipsed)
+    circuit = electronics_for(pc.simulate(evaluate.uniform_scenes(500, np.random.default_rng(1))))
+    spread = _shadow_spread(scenes, "physical", circuit, None)  # (n, 18, K)
+    rms = np.sqrt(np.sum(spread**2, axis=-1)) / likelihood.measured_sigma(pc.simulate(scenes), circuit)
+    assert np.all(rms[:, :12] < 1e-9) and np.percentile(rms[:, 12:], 90) > 0.5, "thermopiles only, not negligible"
+    read = pc.simulate(scenes, noise=circuit, rng=rng)
+    e = pc.estimate(read, method="ml", electronics=circuit, albedo=None, earth_temperature_K=None)
+    ratio = evaluate.angular_error_deg(e.earth_vector, scenes.nadir) / e.earth_sigma_deg
+    assert np.all(np.isfinite(ratio)), "every eclipsed Earth determined"
+    assert 0.45 <= np.mean(ratio <= 1) <= 0.8 and np.mean(ratio <= 3) >= 0.95

@@ -10,7 +10,8 @@ Start: the vector estimate (and the assumed or mean albedo and temperature), mov
 photodiodes see is not behind the Earth. Fit: batched Levenberg-Marquardt; the Jacobian by forward
 differences at the start, then Broyden updates from each step's readings (one forward-model call per
 iteration), differenced again where the steps go badly. Scenes whose photodiodes are dark are fitted for
-nadir and the temperature with the Sun held behind the Earth. Scenes whose fit does not explain the
+nadir and the temperature with the Sun held behind the Earth (its unknown place there in the readings'
+covariance). Scenes whose fit does not explain the
 readings (chi-square above its 99.9 % point) are fitted again from the two corners of the cube that
 explain them best, and the best fit kept; those still unexplained and still moving when their iterations
 ran out go on from it (a fresh Jacobian, :data:`CONTINUE_ITERATIONS` more). Reported: the fit, its 1-sigma
@@ -44,7 +45,7 @@ from scipy.stats import chi2
 
 from .. import likelihood
 from ..constants import EARTH_ALBEDO, EARTH_TEMPERATURE_K
-from ..earth import angular_radius_rad
+from ..earth import CAP_NODES, angular_radius_rad
 from ..geometry import vector_to_azel
 from ..quantize import model_curves
 from ..scene import READING_FIELDS, Readings, Scene
@@ -317,13 +318,16 @@ def _group_fit(start, observed, sigma, model, electronics, free, iterations, cor
     if uncertain is not None:  # the held unknowns' columns differenced at the fit, the others kept
         held = [p for p in uncertain if p not in free]
         extra = _forward_jacobian(scene, base, model, electronics, held, sensors)
+        # A Sun deeper in the shadow than EDGE_MARGIN_RAD lights no ground the cube sees (the shadow is the
+        # Earth's disk): its columns there are the cap quadrature's alone (its azimuths are laid out from
+        # the Sun's projection), steep near nadir, and through them nadir's 1-sigma grew past
+        # UNDETERMINED_DEG. Left out (the Sun blind); that bounded effect is in the weights instead
+        # (:func:`_shadow_spread`).
+        extra = np.where(_in_shadow(scene)[:, None, None] & np.isin(held, (0, 1)), 0.0, extra)
         jac = np.stack([jac[..., free.index(p)] if p in free else extra[..., held.index(p)] for p in uncertain],
                        axis=-1)
         free = uncertain
-    if sigma.ndim == 3:  # a whitening matrix: the information of the whitened readings
-        cov = likelihood.fisher_covariance(sigma @ jac, np.ones(observed.shape))
-    else:
-        cov = likelihood.fisher_covariance(jac, sigma)
+    cov = likelihood.fisher_covariance(_whitened_jacobian(jac, sigma), np.ones(observed.shape))
     where = {p: free.index(p) for p in free}
 
     def sigma_deg(first, second):
@@ -333,6 +337,40 @@ def _group_fit(start, observed, sigma, model, electronics, free, iterations, cor
         return np.degrees(np.sqrt(cov[..., i, i] + cov[..., j, j]))
 
     return scene, cost, np.broadcast_to(limit, cost.shape).copy(), sigma_deg(0, 1), sigma_deg(2, 3)
+
+
+def _in_shadow(scene):
+    """Where the Sun is behind the Earth's disk by more than :data:`EDGE_MARGIN_RAD`, (n,) bool."""
+    return (np.sum(scene.sun * scene.nadir, axis=-1)
+            > np.cos(angular_radius_rad(scene.altitude_km) - EDGE_MARGIN_RAD))
+
+
+#: Positions of the Sun in the shadow whose readings give :func:`_shadow_spread`.
+SHADOW_SUNS = 8
+
+
+def _shadow_spread(scene, model, electronics, sensors):
+    """How the readings of each scene scatter with the Sun's unknown position behind the Earth, (n, C, K).
+
+    Behind the disk the Sun lights no ground the cube sees (the shadow is the disk: a terminator in
+    view needs the Sun outside it), so the readings depend on it only through the forward model's cap
+    quadrature, whose azimuth nodes are laid out from the Sun's projection (:data:`pilsencube.earth.CAP_NODES`:
+    a pattern that repeats every node spacing, by up to ~5 thermopile noise rms on the designed cube).
+    The Sun at :data:`SHADOW_SUNS` azimuths spread evenly over one node spacing, halfway to the limb,
+    nadir and the rest as fitted: the readings' deviations from their mean, over sqrt(K), in
+    :func:`pilsencube.likelihood.predicted_measured`'s units (U with U U^T their covariance).
+    """
+    n_azimuth = CAP_NODES[1]
+    psi = np.arange(SHADOW_SUNS) * (2 * np.pi / n_azimuth / SHADOW_SUNS)
+    basis = likelihood.tangent_basis(scene.nadir)
+    half = 0.5 * angular_radius_rad(scene.altitude_km)[:, None]
+    suns = (np.cos(half) * scene.nadir + np.sin(half) * (np.cos(psi)[:, None, None] * basis[None, :, 0]
+                                                        + np.sin(psi)[:, None, None] * basis[None, :, 1]))
+    tiled = Scene._trusted(**{**{name: np.concatenate([getattr(scene, name)] * SHADOW_SUNS) for name in _FIELDS},
+                              "sun": suns.reshape(-1, 3)})
+    values = likelihood.predicted_measured(tiled, model, electronics, sensors=sensors).reshape(
+        (SHADOW_SUNS,) + scene.shape + (-1,))
+    return np.moveaxis(values - values.mean(axis=0), 0, -1) / np.sqrt(SHADOW_SUNS)
 
 
 def _chi2_limit(observed, electronics, fitted, dropped=None):
@@ -376,9 +414,12 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
     None = unknown (fitted). Scenes whose photodiodes show no Sun (the vector estimate finds none) are
     fitted for nadir and the Earth's temperature, the Sun held behind the Earth where it best explains
     the readings (``_dusk_start``) and the albedo left as assumed (reported NaN when unknown): no
-    reading sees it then. A Sun free in the shadow only slows the fit (its steps cross the limb); its unknown position
-    enters their uncertainty instead. Those the fit cannot explain so are fitted again with every unknown
-    free, like the others.
+    reading sees it then. A Sun free in the shadow only slows the fit (its steps cross the limb). Behind the
+    Earth's disk it lights no ground in view, and its unknown position moves the readings only through the
+    cap quadrature's azimuths (laid out from the Sun's projection; up to ~5 noise rms of a thermopile on
+    the designed cube): that spread, over eight Suns in the shadow, enters the readings' covariance,
+    twice (the held Sun's and the true one's), as the hardware's tolerances do. Those the fit cannot
+    explain so are fitted again with every unknown free, like the others.
 
     Parameters
     ----------
@@ -415,7 +456,8 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
         With ``sun_sigma_deg``, ``earth_sigma_deg`` (1-sigma from the Fisher information at the fit),
         ``albedo`` and ``earth_temperature_K`` (fitted, or the given values), ``consistent`` (chi-square
         test passed) and ``per_detector["chi2"]``; ``faulty`` (with ``reject_faults``): the channels left
-        out of each scene's fit.
+        out of each scene's fit, and ``fault_ambiguous``: where another channel left out instead explains
+        the readings as well (see Notes).
 
     Notes
     -----
@@ -433,9 +475,13 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
     of those explains the readings or the best leaves out a thermopile, the :data:`FAULT_CANDIDATES`
     thermopiles whose absence a grid of nadirs explains best); the best fit is kept, at most
     :data:`MAX_FAULTY` channels left out (the test's degrees of freedom one fewer each). A stuck thermopile
-    and the one opposite it can explain the readings equally well, and a fault that a healthy cube at
-    another nadir and Earth temperature explains is not seen at all (``benchmarks/real_cube.py`` counts
-    both).
+    and the one opposite it can explain the readings equally well: where a candidate fit that leaves out
+    other channels passes the test too, its chi-square within :data:`EQUALLY_GOOD` of the kept one's (a
+    likelihood ratio below 100), ``fault_ambiguous`` is True and the reported 1-sigmas are widened to
+    sqrt(sigma^2 + d^2), d the angle between the two fits' directions (the Sun's, the Earth's), so that
+    they cover either explanation; past :data:`UNDETERMINED_DEG` the direction is NaN. A fault that a
+    healthy cube at another nadir and Earth temperature explains is not seen at all
+    (``benchmarks/real_cube.py`` counts both).
 
     References
     ----------
@@ -470,6 +516,7 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
     sigma = _sigma(readings, electronics, model_curves(model, **assumed))
     free = [0, 1, 2, 3] + [k for k, value in ((4, albedo), (5, earth_temperature_K)) if value is None]
     vector = vector_estimate(readings, model, **assumed)
+    photodiodes_dark = ~np.isfinite(vector.sun_vector[:, 0])
     nadir0 = np.nan_to_num(vector.earth_vector, nan=-1.0)  # no direction from the TPS: start anywhere
     sun0 = np.where(np.isfinite(vector.sun_vector), vector.sun_vector, nadir0)
     # Where the photodiodes see the Sun, the start must not hide it behind the Earth: a fit cannot leave
@@ -504,20 +551,30 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
 
     def whitening(rows=slice(None), left_out=None, at=None, with_map=True):
         left_out = removed[rows] if left_out is None else left_out
-        if tolerances is None and (map_spread is None or not with_map):
+        shaded = np.flatnonzero(photodiodes_dark[rows])
+        if tolerances is None and (map_spread is None or not with_map) and shaded.size == 0:
             return _diagonal_weights(sigma[rows], left_out)
         at = current(rows) if at is None else at
         derivatives = {} if tolerances is None else likelihood.hardware_derivatives(at, model, electronics, told,
                                                                                      tolerances)
         extra = None if map_spread is None or not with_map else likelihood.earth_covariance(at, electronics,
                                                                                             map_spread)
+        if shaded.size:
+            # Where the photodiodes show no Sun it is held in the shadow, where it moves the readings only
+            # through the cap quadrature (_shadow_spread): the held Sun's and the true one's places are
+            # two independent draws, so their readings differ by twice that covariance.
+            spread = _shadow_spread(_rows(at, shaded), model, electronics, told)
+            shadow = np.zeros(at.shape + (observed.shape[-1],) * 2)
+            shadow[shaded] = 2 * spread @ np.swapaxes(spread, -1, -2)
+            extra = shadow if extra is None else extra + shadow
         assumed_tolerances = Tolerances.none() if tolerances is None else tolerances
         return likelihood.consider_whitening(sigma[rows], derivatives, assumed_tolerances, told, left_out, extra=extra)
 
     unseen_albedo = np.zeros(n, dtype=bool)
 
-    def solve(weights, first):
-        dark = np.flatnonzero(~np.isfinite(vector.sun_vector[:, 0]))
+    def solve(weights, first, with_map=True):
+        dark = np.flatnonzero(photodiodes_dark)
+        plain = weights
         if dark.size:
             # Behind the Earth's centre first; where dusk in view leaves the readings unexplained, the Sun
             # moves to the best of the candidates near the limb (at the fitted nadir and temperature) and
@@ -525,6 +582,9 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
             held, uncertain = [p for p in free if p not in (0, 1, 4)], [p for p in free if p != 4]
             if first:
                 fit["sun"][dark] = nadir0[dark]
+            if weights.ndim == 2:  # plain noise: the dark scenes' weights with the shadow's spread (whitening)
+                weights = np.zeros(weights.shape + weights.shape[-1:])
+                weights[dark] = whitening(dark, with_map=with_map)
             run(dark, held, corners=False, uncertain=uncertain, weights=weights)
             dusk = dark[fit["cost"][dark] > fit["limit"][dark]]
             if dusk.size:
@@ -536,7 +596,7 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
             dark = dark[explained]
         others = np.setdiff1d(np.arange(n), dark)
         if others.size:
-            run(others, free, corners=first, weights=weights)
+            run(others, free, corners=first, weights=plain)
 
     # An unknown map, like the hardware's tolerances, enters the readings' covariance; a spread of zero is
     # the uniform Earth.
@@ -549,7 +609,7 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
     else:
         # The map's share depends on where each face looks, and over a mapped Earth the start (the vector
         # estimate) is degrees off: it is taken at a fit that ignores the map, then again at each fit.
-        solve(sigma if tolerances is None else whitening(with_map=False), first=True)
+        solve(sigma if tolerances is None else whitening(with_map=False), first=True, with_map=False)
         solve(whitening(), first=False)
         solve(whitening(), first=False)
     if reject_faults is None:

@@ -12,7 +12,7 @@ TOLERANCES = Tolerances.only(gain=0.02, alignment_deg=1.0, tps_offset_V=12.6e-6)
 
 @pytest.fixture(scope="module")
 def calibrated():
-    scenes = calibration.tumbling_orbit(step_s=6.0)  # ~970 samples: a coarse orbit keeps the test short
+    scenes = calibration.tumbling_orbit(step_s=10.0)  # 580 samples: a coarse orbit keeps the test short
     rng = np.random.default_rng(5)
     cube = NOMINAL.perturbed(TOLERANCES, rng)
     electronics = electronics_for(pc.simulate(evaluate.uniform_scenes(2000, np.random.default_rng(1))))
@@ -53,24 +53,57 @@ def test_the_common_rotation_is_pinned_at_zero(calibrated):
     assert np.allclose(a.bpw_A, b.bpw_A, rtol=1e-3, atol=1e-9) and np.allclose(a.tps_C, b.tps_C, atol=0.05)
 
 
+def test_the_calibrations_own_uncertainties_are_tolerances(calibrated):
+    _, cube, _, _, cal = calibrated
+    left = cal.tolerances
+    assert left.gain.shape == (12,) and left.tps_offset_V.shape == (6,) and left.channel_alignment_deg.shape == (18,)
+    assert np.array_equal(left.gain, cal.sigma["scale"][:12])
+    assert np.array_equal(left.tps_offset_V, cal.sigma["offset"][12:])
+    assert np.allclose(left.channel_alignment_deg * np.sqrt(2.0), cal.sigma["normal_deg"])
+    # Not estimated (the prior said no error): the prior's 0; every normal was found on its own.
+    assert np.all(left.tps_gain == 0.0) and np.all(left.dark_A == 0.0) and left.alignment_deg == 0.0
+    assert np.max(left.gain) < 0.01 * TOLERANCES.gain and np.max(left.channel_alignment_deg) < 0.02
+    # A prior the calibration does not estimate (the response exponents) is kept as it was.
+    from dataclasses import replace
+    assert replace(cal, prior_tolerances=replace(TOLERANCES, exponent=0.01)).tolerances.exponent == 0.01
+    # The reported 1 sigma is the size of the errors (normals in the calibrated frame, exactly).
+    truth = calibration.rotated(cube, calibration.common_rotation(cal.sensors, cube, exact=True))
+    normal = np.degrees(np.arccos(np.clip(np.sum(cal.sensors.normals * truth.normals, axis=-1), -1, 1)))
+    z = np.r_[(cal.sensors.scale - cube.scale)[:12] / left.gain,
+              (cal.sensors.offset - cube.offset)[12:] / left.tps_offset_V,
+              normal / (np.sqrt(2.0) * left.channel_alignment_deg)]
+    assert 0.5 < np.sqrt(np.mean(z**2)) < 1.5 and np.max(np.abs(z)) < 4.0
+
+
 def test_after_calibration_the_estimate_reaches_the_true_hardwares_bound(calibrated):
     scenes, cube, electronics, _, cal = calibrated
     rng = np.random.default_rng(9)
-    test = evaluate.uniform_scenes(200, rng)
+    test = evaluate.uniform_scenes(300, rng)
     readings = pc.simulate(test, noise=electronics, rng=rng, sensors=cube)
-    before = pc.estimate(readings, method="ml", electronics=electronics, albedo=None, earth_temperature_K=None,
-                         tolerances=TOLERANCES)
+    # Told the calibrated hardware and its own uncertainties (without the fault search, which a false alarm
+    # in one scene of 300 would make the test's slowest part).
     after = pc.estimate(readings, method="ml", electronics=electronics, albedo=None, earth_temperature_K=None,
-                        sensors=cal.sensors)
+                        sensors=cal.sensors, tolerances=cal.tolerances, reject_faults=False)
+    true_bound = evaluate.crlb(test, electronics=electronics, sensors=cube)
+    uncalibrated = evaluate.crlb(test, electronics=electronics, tolerances=TOLERANCES)
     # Compared in the calibrated frame: the truth turned by the sensors' common rotation.
     from scipy.spatial.transform import Rotation
-    frame = Rotation.from_rotvec(-calibration.common_rotation(cube))
+    frame = Rotation.from_rotvec(calibration.common_rotation(cal.sensors, cube, exact=True))
     lit = ~test.eclipsed
-    err_before = evaluate.angular_error_deg(before.sun_vector, frame.apply(test.sun))[lit]
-    err_after = evaluate.angular_error_deg(after.sun_vector, frame.apply(test.sun))[lit]
-    assert np.nanmedian(err_after) < 0.1 * np.nanmedian(err_before)
-    assert np.nanpercentile(err_after, 95) < 0.05
-    assert np.mean(np.isfinite(err_after)) > 0.95
+    sun = evaluate.angular_error_deg(after.sun_vector, frame.apply(test.sun))[lit]
+    earth = evaluate.angular_error_deg(after.earth_vector, frame.apply(test.nadir))
+    assert np.nanmedian(sun) < 0.1 * np.nanmedian(uncalibrated.sun_deg[lit])  # the best uncalibrated ML could do
+    assert np.nanmedian(sun) < 2.0 * np.nanmedian(true_bound.sun_deg[lit]) and np.nanpercentile(sun, 95) < 0.05
+    assert np.nanmedian(earth) < 2.0 * np.nanmedian(true_bound.earth_deg)
+    assert np.mean(np.isfinite(sun)) > 0.98 and np.mean(np.isfinite(earth)) > 0.98
+    # Its reported 1 sigma covers the truth, for the Sun and for the Earth.
+    for err, sigma in ((sun, after.sun_sigma_deg[lit]), (earth, after.earth_sigma_deg)):
+        ok = np.isfinite(err)
+        assert 0.55 <= np.mean(err[ok] <= sigma[ok]) <= 0.75
+        assert np.mean(err[ok] <= 3 * sigma[ok]) >= 0.98
+    # In the structure's frame every direction is off by the common rotation no reading sees.
+    raw = evaluate.angular_error_deg(after.sun_vector, test.sun)[lit]
+    assert np.nanmedian(raw) > 0.3 * np.degrees(np.linalg.norm(calibration.common_rotation(cube)))
 
 
 def test_calibrate_refuses_bad_input():

@@ -135,6 +135,78 @@ def test_tolerances_refuse_bad_values():
         NOMINAL.with_faults({"bpw9": "off"})
 
 
+def test_tolerances_per_channel_mean_what_the_numbers_mean():
+    # One rms per channel / per face, the same everywhere: the same cube, covariance and bound as the number.
+    same = Tolerances.only(gain=np.full(12, 0.02), alignment_deg=np.full(6, 1.0), tps_offset_V=np.full(6, 12.6e-6))
+    assert same != ISSUE_TOLERANCES and same.gain.shape == (12,) and not same.gain.flags.writeable
+    assert Tolerances.only(gain=[0.01] * 12) == Tolerances.only(gain=np.full(12, 0.01))
+    assert hash(Tolerances.only(gain=[0.01] * 12)) == hash(Tolerances.only(gain=np.full(12, 0.01)))
+    assert isinstance(Tolerances(gain=np.float32(0.02)).gain, float)  # a number stays a number
+    a, b = NOMINAL.perturbed(ISSUE_TOLERANCES, np.random.default_rng(3)), NOMINAL.perturbed(same,
+                                                                                          np.random.default_rng(3))
+    assert np.array_equal(a.normals, b.normals) and np.array_equal(a.scale, b.scale)
+    assert np.array_equal(a.offset, b.offset)
+    few = evaluate.uniform_scenes(12, np.random.default_rng(4))
+    from pilsencube.sensors import hardware_covariance
+    slopes = likelihood.hardware_derivatives(few, "physical", None, None, same)
+    assert np.array_equal(hardware_covariance(slopes, same, NOMINAL),
+                          hardware_covariance(slopes, ISSUE_TOLERANCES, NOMINAL))
+    assert np.array_equal(evaluate.crlb(few, tolerances=same).covariance,
+                          evaluate.crlb(few, tolerances=ISSUE_TOLERANCES).covariance, equal_nan=True)
+    # Each channel its own: a gain of 0 leaves its channel exact, an aligned face stays on its normal.
+    gains = np.r_[np.zeros(6), np.full(6, 0.05)]
+    faces = np.r_[np.zeros(3), np.full(3, 2.0)]
+    own = Tolerances.only(gain=gains, alignment_deg=faces, tps_gain=[0, 0, 0, 0, 0, 0.1])
+    cubes = [NOMINAL.perturbed(own, np.random.default_rng(k)) for k in range(200)]
+    scale = np.array([c.scale for c in cubes])
+    assert np.all(scale[:, :6] == 1.0) and np.all(scale[:, 12:17] == 1.0)
+    assert np.std(scale[:, 6:12]) == pytest.approx(0.05, rel=0.15)
+    assert np.std(scale[:, 17]) == pytest.approx(0.1, rel=0.2)
+    normals = np.array([c.normals for c in cubes])
+    assert np.array_equal(normals[:, [0, 1, 2, 6, 7, 8, 12, 13, 14]], np.broadcast_to(
+        NOMINAL.normals[[0, 1, 2, 6, 7, 8, 12, 13, 14]], (200, 9, 3)))
+    tilt = np.degrees(np.arccos(np.clip(np.einsum("cfk,fk->cf", normals[:, 3:6], pc.FACE_NORMALS[3:]), -1, 1)))
+    assert np.sqrt(np.mean(tilt**2)) == pytest.approx(2.0 * np.sqrt(2.0), rel=0.1)
+    assert np.allclose(normals[:, 3], normals[:, 9])  # a face's detectors still tilt together
+    # The covariance: a channel without an error adds nothing; one's own tilt is its own (diagonal).
+    slopes = likelihood.hardware_derivatives(few, "physical", None, None, own)
+    cov = hardware_covariance(slopes, own, NOMINAL)
+    assert np.all(cov[:, [0, 1, 2, 12, 13, 14], :] == 0.0)  # EPD and TPS of the aligned faces 1-3
+    off_diagonal = cov[:, 6:9, :] * (1.0 - np.eye(18)[6:9])
+    assert np.all(off_diagonal == 0.0) and np.all(cov[:, [6, 7, 8], [6, 7, 8]] >= 0.0)  # BPW 1-3: own gain only
+    assert np.any(cov[:, 9, 3] != 0.0)  # BPW 4 and EPD 4 share face 4's tilt
+    alone = Tolerances.only(channel_alignment_deg=np.r_[np.zeros(17), 1.0])
+    slopes = likelihood.hardware_derivatives(few, "physical", None, None, alone)
+    cov = hardware_covariance(slopes, alone, NOMINAL)
+    assert np.all(cov[:, :17, :] == 0.0) and np.all(cov[:, :, :17] == 0.0) and np.any(cov[:, 17, 17] > 0)
+    built = NOMINAL.perturbed(Tolerances.only(channel_alignment_deg=1.0), np.random.default_rng(0))
+    assert not np.allclose(built.normals[0], built.normals[6])  # each channel on its own
+    # A worse channel widens the hybrid bound of the scenes it sees, and narrows none.
+    worse = evaluate.crlb(few, tolerances=Tolerances.only(gain=np.r_[np.full(6, 0.02), np.full(6, 0.2)]))
+    plain = evaluate.crlb(few, tolerances=Tolerances.only(gain=0.02))
+    lit = np.isfinite(plain.sun_deg)
+    assert np.all(worse.sun_deg[lit] >= plain.sun_deg[lit] * 0.999)
+    assert np.any(worse.sun_deg[lit] > 1.2 * plain.sun_deg[lit])
+
+
+def test_tolerances_refuse_bad_arrays_by_name():
+    for name, bad in (("gain", [[0.01] * 12]), ("tps_offset_V", [1e-6, -1e-6]), ("alignment_deg", [1.0, np.nan]),
+                      ("exponent", []), ("dark_A", "1e-9"), ("tps_gain", None), ("tempco_per_K", [True, False])):
+        with pytest.raises(ValueError, match=f"Tolerances.{name}"):
+            Tolerances(**{name: bad})
+    for name, size in (("gain", 18), ("alignment_deg", 18), ("tps_offset_V", 12), ("channel_alignment_deg", 6)):
+        wrong = Tolerances.only(**{name: np.full(size, 0.01)})
+        with pytest.raises(ValueError, match=f"Tolerances.{name} has {size} values"):
+            NOMINAL.perturbed(wrong, np.random.default_rng(0))
+        with pytest.raises(ValueError, match=f"Tolerances.{name}"):
+            evaluate.crlb(pc.Scene(sun=[1.0, 0.2, 0.3], nadir=[0.0, 0.0, -1.0]), tolerances=wrong)
+    # A head of three faces takes its own lengths.
+    head = SensorSet.from_normals(np.eye(3))
+    rms = Tolerances.only(gain=np.arange(6) / 100, alignment_deg=[0.0, 1.0, 2.0]).for_channels(head)
+    assert rms["scale"].tolist() == [0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.0, 0.0, 0.0]
+    assert np.allclose(np.degrees(rms["face_tilt_rad"]), [0.0, 1.0, 2.0])
+
+
 @pytest.mark.parametrize("with_noise", [False, True])
 def test_faults(scenes, with_noise):
     electronics = electronics_for(pc.simulate(scenes)) if with_noise else None

@@ -92,6 +92,9 @@ class Calibration:
         The Gauss-Newton iterations run.
     history : tuple of float
         The total chi-square (plus prior) after each iteration.
+    prior_tolerances : pilsencube.sensors.Tolerances or None
+        The tolerances the calibration was given (its prior); what :attr:`tolerances` keeps for the
+        parameters it did not estimate.
 
     Examples
     --------
@@ -122,14 +125,74 @@ class Calibration:
     used: np.ndarray
     iterations: int
     history: tuple
+    prior_tolerances: Tolerances | None = None
+
+    @property
+    def tolerances(self):
+        """The calibration's own 1-sigma uncertainties as per-channel :class:`~pilsencube.sensors.Tolerances`.
+
+        The hardware's residual uncertainty after calibration, to give with the calibrated hardware:
+        ``estimate(readings, method="ml", sensors=cal.sensors, tolerances=cal.tolerances)``. Per channel:
+        ``gain`` and ``tps_gain`` from :attr:`sigma`'s ``"scale"``, ``dark_A`` and ``tps_offset_V`` from its
+        ``"offset"``, ``channel_alignment_deg`` from its ``"normal_deg"`` (over sqrt(2): per tangent axis);
+        ``alignment_deg`` is 0 (every channel's normal was found on its own). A parameter the calibration
+        did not estimate keeps its prior rms (:attr:`prior_tolerances`; ``exponent`` and ``tempco_per_K``
+        always). The posterior's correlations between parameters are left out (diagonal).
+
+        The common rotation of all normals is not in them. No reading sees it; the calibration defines
+        the body frame as the sensors' mean frame (the rotation held at zero, :func:`common_rotation`), so
+        its uncertainty there is zero, and the Sun and nadir an estimate finds with :attr:`sensors` are
+        in that frame: their 1-sigma covers the error against the truth turned into it. Against the
+        structure's (mechanical) frame the sensors' unknown mean misalignment adds to every direction
+        alike; it is the prior's, about ``alignment_deg / 2`` per axis for six faces, and only a
+        measurement of the frame from outside (another sensor, or the ground) can take it out.
+
+        Returns
+        -------
+        pilsencube.sensors.Tolerances
+            Per-channel arrays: ``gain`` (2F,), ``tps_gain`` and ``tps_offset_V`` (F,), ``dark_A`` (2F,),
+            ``channel_alignment_deg`` (3F,); ``alignment_deg`` 0.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import pilsencube as pc
+        >>> from pilsencube import calibration, evaluate
+        >>> from pilsencube.sensors import NOMINAL, Tolerances
+        >>> gains = Tolerances.only(gain=0.02)
+        >>> cube = NOMINAL.perturbed(gains, np.random.default_rng(1))
+        >>> from pilsencube.electronics import electronics_for
+        >>> noise = electronics_for(pc.simulate(evaluate.uniform_scenes(200, np.random.default_rng(0))))
+        >>> readings = pc.simulate(evaluate.uniform_scenes(200, np.random.default_rng(2)), noise=noise,
+        ...                        rng=np.random.default_rng(3), sensors=cube)
+        >>> cal = calibration.calibrate(readings, electronics=noise, tolerances=gains, iterations=3)
+        >>> left = cal.tolerances
+        >>> left.gain.shape, bool(np.all(left.gain < 0.1 * gains.gain)), float(np.max(left.tps_gain))
+        ((12,), True, 0.0)
+        """
+        prior = Tolerances.none() if self.prior_tolerances is None else self.prior_tolerances
+        rms = prior.for_channels(self.sensors)
+        f = self.sensors.n_faces
+        scale = np.where(np.isfinite(self.sigma["scale"]), self.sigma["scale"], rms["scale"])
+        offset = np.where(np.isfinite(self.sigma["offset"]), self.sigma["offset"], rms["offset"])
+        prior_tilt_deg = np.degrees(np.hypot(rms["face_tilt_rad"][self.sensors.face_of_channel],
+                                             rms["channel_tilt_rad"]))
+        tilt_deg = np.where(np.isfinite(self.sigma["normal_deg"]), self.sigma["normal_deg"] / np.sqrt(2.0),
+                            prior_tilt_deg)
+        return Tolerances(gain=scale[:2 * f], tps_gain=scale[2 * f:], dark_A=offset[:2 * f],
+                          tps_offset_V=offset[2 * f:], alignment_deg=0.0, exponent=prior.exponent,
+                          tempco_per_K=prior.tempco_per_K, channel_alignment_deg=tilt_deg)
 
 
-def common_rotation(sensors, reference=NOMINAL, channels=None):
+def common_rotation(sensors, reference=NOMINAL, channels=None, exact=False):
     """The small rotation (rotation vector, rad, (3,)) that best turns ``reference``'s normals onto ``sensors``'.
 
     Least squares over the ``channels`` (default all; e.g. ``range(12)`` for the photodiodes): the
     normals' mean misalignment, which no calibration from these sensors alone can see. Linearised
-    (``n1 - n0 = omega x n0``): exact to first order in the misalignment.
+    (``n1 - n0 = omega x n0``): exact to first order in the misalignment; of a 1 deg rotation it leaves
+    about 0.005 deg (its second order) in each normal. ``exact=True``: the rotation that best turns one
+    set of normals onto the other (Wahba's problem, ``scipy.spatial.transform.Rotation.align_vectors``),
+    the frame to compare a calibration's normals and estimates in to better than that.
 
     Parameters
     ----------
@@ -139,6 +202,8 @@ def common_rotation(sensors, reference=NOMINAL, channels=None):
         The hardware compared with (default PilsenCUBE as designed).
     channels : array_like of int, optional
         Indices of the channels used (stacked EPD 1-6, BPW 1-6, TPS 1-6); default all.
+    exact : bool
+        False (default): the linearised least squares; True: the best rotation at any size.
 
     Returns
     -------
@@ -153,9 +218,14 @@ def common_rotation(sensors, reference=NOMINAL, channels=None):
     >>> turned = rotated(NOMINAL, [0.0, 0.0, np.radians(1.0)])  # 1 deg about +Z
     >>> np.round(np.degrees(common_rotation(turned)), 3).tolist()  # deg
     [0.0, 0.0, 1.0]
+    >>> far = rotated(NOMINAL, [0.0, 0.0, np.radians(10.0)])
+    >>> [round(float(np.degrees(common_rotation(far, exact=e)[2])), 3) for e in (False, True)]
+    [9.949, 10.0]
     """
     channels = np.arange(sensors.n_channels) if channels is None else np.asarray(channels)
     n0, n1 = reference.normals[channels], sensors.normals[channels]
+    if exact:
+        return Rotation.align_vectors(n1, n0)[0].as_rotvec()
     # n1 - n0 = omega x n0 = -[n0]x omega
     skew = np.zeros((len(channels), 3, 3))
     skew[:, 0, 1], skew[:, 0, 2], skew[:, 1, 2] = -n0[:, 2], n0[:, 1], -n0[:, 0]
@@ -193,19 +263,19 @@ def rotated(sensors, rotation_vector):
     return sensors.replace(normals=Rotation.from_rotvec(rotation_vector).apply(np.array(sensors.normals)))
 
 
+def _channel_prior(tolerances, sensors):
+    """Each channel's prior rms (3F,) of scale, offset and normal tilt (rad per tangent axis: its face's and
+    its own together; the prior treats every channel's tilt as its own)."""
+    rms = tolerances.for_channels(sensors)
+    tilt = np.hypot(rms["face_tilt_rad"][sensors.face_of_channel], rms["channel_tilt_rad"])
+    return {"scale": rms["scale"], "offset": rms["offset"], "tilt1": tilt, "tilt2": tilt}
+
+
 def _hardware_columns(sensors, tolerances):
     """Which hardware parameters are estimated: a list of (kind, channel), kind in scale/offset/tilt1/tilt2."""
-    f = sensors.n_faces
-    columns = []
-    for c in range(sensors.n_channels):
-        photo = c < 2 * f
-        if (tolerances.gain if photo else tolerances.tps_gain) > 0:
-            columns.append(("scale", c))
-        if (tolerances.dark_A if photo else tolerances.tps_offset_V) > 0:
-            columns.append(("offset", c))
-        if tolerances.alignment_deg > 0:
-            columns += [("tilt1", c), ("tilt2", c)]
-    return columns
+    prior = _channel_prior(tolerances, sensors)
+    return [(kind, c) for c in range(sensors.n_channels) for kind in ("scale", "offset", "tilt1", "tilt2")
+            if prior[kind][c] > 0]
 
 
 def _passes(columns):
@@ -220,17 +290,8 @@ def _passes(columns):
 
 
 def _prior_sigma(columns, tolerances, sensors):
-    f = sensors.n_faces
-    out = []
-    for kind, c in columns:
-        photo = c < 2 * f
-        if kind == "scale":
-            out.append(tolerances.gain if photo else tolerances.tps_gain)
-        elif kind == "offset":
-            out.append(tolerances.dark_A if photo else tolerances.tps_offset_V)
-        else:
-            out.append(np.radians(tolerances.alignment_deg))
-    return np.array(out)
+    prior = _channel_prior(tolerances, sensors)
+    return np.array([prior[kind][c] for kind, c in columns])
 
 
 def _gauge(columns, sensors):
@@ -472,7 +533,8 @@ def calibrate(readings, electronics=None, tolerances=None, altitude_km=600.0, se
     sigma_out["normal_deg"] = np.where(has_tilt, np.degrees(np.sqrt(tilt_var)), np.nan)
     names = tuple(f"{kind}:{prior.channel_names[c]}" for kind, c in columns)
     return Calibration(sensors=current, parameters=names, estimate=theta, covariance=covariance, sigma=sigma_out,
-                       scenes=scenes, chi2=per_sample, used=used, iterations=done, history=tuple(history))
+                       scenes=scenes, chi2=per_sample, used=used, iterations=done, history=tuple(history),
+                       prior_tolerances=tolerances)
 
 
 def _start(readings, model, altitude):

@@ -369,8 +369,10 @@ def crlb(scene, model="physical", electronics=None, albedo=None, earth_temperatu
         The hardware (default PilsenCUBE as designed): the readings and their Jacobian are its.
     tolerances : pilsencube.sensors.Tolerances, optional
         The hybrid bound: the hardware's errors (each channel's scale, offset, response exponent, each
-        face's tilt) as Gaussian priors of the tolerances' size about ``sensors``, nuisance parameters like
-        the albedo. Marginalising them leaves the readings' consider covariance R + J_c P J_c^T
+        face's tilt and each channel's own) as Gaussian priors of the tolerances' size about ``sensors``
+        (one rms for all channels or one per channel, e.g. a calibration's own,
+        :attr:`pilsencube.calibration.Calibration.tolerances`), nuisance parameters like the albedo.
+        Marginalising them leaves the readings' consider covariance R + J_c P J_c^T
         (:func:`pilsencube.likelihood.consider_whitening`; Woodbury's identity), whose Fisher
         information J^T (R + J_c P J_c^T)^-1 J is inverted.
     without : array_like, optional
@@ -704,7 +706,7 @@ def orbit_pipeline_timing(orbit_, t, attitude=orbit.nadir_pointing, method="vect
 ERROR_SOURCES = {"gain": "photodiode gains", "alignment_deg": "face alignment",
                  "tps_offset_V": "thermopile offsets", "tps_gain": "thermopile gains",
                  "dark_A": "photodiode dark offsets", "exponent": "response exponents",
-                 "tempco_per_K": "temperature coefficients"}
+                 "tempco_per_K": "temperature coefficients", "channel_alignment_deg": "channel alignment"}
 #: The estimators of :func:`error_budget`: ``"ml"`` told the tolerances (the consider covariance),
 #: ``"ml_nominal"`` told the nominal hardware only, the others as :func:`pilsencube.estimate` names them.
 BUDGET_METHODS = ("ml", "ml_nominal", "vector", "onboard", "thesis", "least_squares")
@@ -736,8 +738,8 @@ def budget_sources(tolerances):
     Returns
     -------
     dict of str -> Tolerances
-        ``{ERROR_SOURCES[field]: Tolerances.only(field=value)}`` for every non-zero field, in the class's
-        order, then ``"all together": tolerances``.
+        ``{ERROR_SOURCES[field]: Tolerances.only(field=value)}`` for every field above 0 on some channel,
+        in the class's order, then ``"all together": tolerances``.
 
     Raises
     ------
@@ -754,7 +756,7 @@ def budget_sources(tolerances):
     if not isinstance(tolerances, Tolerances):
         raise ValueError(f"tolerances must be a pilsencube.sensors.Tolerances, got {type(tolerances).__name__}")
     out = {ERROR_SOURCES[name]: Tolerances.only(**{name: getattr(tolerances, name)})
-           for name in ERROR_SOURCES if getattr(tolerances, name) > 0}
+           for name in ERROR_SOURCES if np.any(getattr(tolerances, name))}
     out["all together"] = tolerances
     return out
 

@@ -464,7 +464,8 @@ def hardware_derivatives(scene, model, electronics, sensors, tolerances, base=No
     sensors : pilsencube.sensors.SensorSet or None
         The hardware the derivatives are taken at (faults ignored); default PilsenCUBE as designed.
     tolerances : pilsencube.sensors.Tolerances
-        The hardware's rms spreads; only the kinds with a non-zero rms are differentiated.
+        The hardware's rms spreads (numbers or per channel); only the kinds with a non-zero rms on some
+        channel are differentiated (a kind's step is taken on every channel at once).
     base : ndarray, optional
         ``predicted_measured(scene, model, electronics, sensors=sensors)``, if already computed.
     measured_units : bool
@@ -499,18 +500,19 @@ def hardware_derivatives(scene, model, electronics, sensors, tolerances, base=No
         with np.errstate(invalid="ignore", divide="ignore"):
             return np.where(step > 0, (moved_values - base) / np.where(step > 0, step, 1.0), 0.0)
 
+    rms = tolerances.for_channels(sensors)
     out = {}
-    if tolerances.gain or tolerances.tps_gain:
+    if np.any(rms["scale"]):
         step = np.full(n, HARDWARE_STEPS["scale"])
         out["scale"] = slope(sensors.moved(scale=step), step)
-    if tolerances.dark_A or tolerances.tps_offset_V:
-        step = np.where(photo, HARDWARE_STEPS["offset_A"] if tolerances.dark_A else 0.0,
-                        HARDWARE_STEPS["offset_V"] if tolerances.tps_offset_V else 0.0)
+    if np.any(rms["offset"]):
+        step = np.where(photo, HARDWARE_STEPS["offset_A"] if np.any(rms["offset"][photo]) else 0.0,
+                        HARDWARE_STEPS["offset_V"] if np.any(rms["offset"][~photo]) else 0.0)
         out["offset"] = slope(sensors.moved(offset=step), step)
-    if tolerances.exponent:
+    if np.any(rms["exponent"]):
         step = np.full(n, HARDWARE_STEPS["exponent"])
         out["exponent"] = slope(sensors.moved(exponent=step), step)
-    if tolerances.alignment_deg:
+    if np.any(rms["face_tilt_rad"]) or np.any(rms["channel_tilt_rad"]):
         h = HARDWARE_STEPS["tilt"]
         out["tilt"] = np.stack([slope(sensors.moved(normal_tilt_rad=np.tile(axis, (n, 1))), h)
                                 for axis in ([h, 0.0], [0.0, h])], axis=-2)

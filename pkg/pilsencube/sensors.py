@@ -93,7 +93,14 @@ def tilted(normals, tilt_rad):
     return moved / np.linalg.norm(moved, axis=-1, keepdims=True)
 
 
-@dataclass(frozen=True)
+#: Each :class:`Tolerances` field's channels when it is given per channel: ``"photo"`` the 2F photodiode channels
+#: (EPD 1..F, BPW 1..F), ``"tps"`` the F thermopiles, ``"face"`` the F faces, ``"channel"`` all 3F channels.
+TOLERANCE_CHANNELS = {"gain": "photo", "alignment_deg": "face", "tps_offset_V": "tps", "tps_gain": "tps",
+                      "dark_A": "photo", "exponent": "channel", "tempco_per_K": "channel",
+                      "channel_alignment_deg": "channel"}
+
+
+@dataclass(frozen=True, eq=False)
 class Tolerances:
     """How far a built cube's sensors may be from the design: the rms of each error over built cubes.
 
@@ -103,45 +110,57 @@ class Tolerances:
     (:func:`pilsencube.calibration.calibrate`). Every error is Gaussian, zero mean, independent between
     channels (the alignment: between faces). Set a field to 0 for an error that is not there.
 
+    Every field is one rms for all its channels (a number) or one per channel (a 1-D array, read-only
+    copy), as :data:`TOLERANCE_CHANNELS` says: ``gain`` and ``dark_A`` one per photodiode channel (2F,
+    EPD 1..F then BPW 1..F), ``tps_gain`` and ``tps_offset_V`` one per thermopile (F), ``alignment_deg``
+    one per face (F), ``exponent``, ``tempco_per_K`` and ``channel_alignment_deg`` one per channel (3F,
+    stacked as the readings). The array's length is checked against the sensor head it is used with
+    (:meth:`for_channels`). A calibration's own uncertainties are such per-channel tolerances
+    (:attr:`pilsencube.calibration.Calibration.tolerances`).
+
     Parameters
     ----------
-    gain : float, default 0.02
+    gain : float or array_like (2F,), default 0.02
         Rms relative scale-factor error of each photodiode channel (EPD and BPW of every face drawn
         independently). Judgement: photodiodes of one type and lot differ by several per cent in
         responsivity (the datasheets give a typical value only; the BPW 21's photocurrent is specified
         as typical 5.5, minimum 4.5 uA at 1000 lx), a ground calibration of each channel against a lamp
         leaves ~1-2 %; RAX-2's flight calibration moved its scale factors by several per cent
         (Springmann & Cutler 2014).
-    alignment_deg : float, default 0.5
+    alignment_deg : float or array_like (F,), default 0.5
         Rms tilt of each face's normal along each of the two axes of its tangent plane, deg (the rms tilt
         angle is sqrt(2) times this); a face's three detectors tilt together, faces independently.
         Judgement (mounting practice): a detector soldered on a side panel's board sits within a few
         tenths of a degree of the panel, the panel within a few tenths of the structure.
-    tps_offset_V : float, default 12.6e-6
+    tps_offset_V : float or array_like (F,), default 12.6e-6
         Rms additive output offset of each thermopile, V. The default is 0.5 K for an object at 25 deg C
         (the calibrated curve's 25.3 uV/K there, :func:`pilsencube.detectors.tps_output_for_temperature_V`):
         the TPS 230's thermistor reference and the amplifier's input offset after trimming (judgement).
-    tps_gain : float, default 0.03
+    tps_gain : float or array_like (F,), default 0.03
         Rms relative gain error of each thermopile: the spread of the TPS 230's responsivity
         (datasheet: typical 42 V/W with no tolerance printed; 3 % is a judgement).
-    dark_A : float, default 0.0
+    dark_A : float or array_like (2F,), default 0.0
         Rms dark offset of each photodiode channel, A. A photodiode held at zero bias by the proposed
         transimpedance stage has no dark current; the amplifier's offset is removed with the dark
         reading of eclipse. Zero by default; set it for another circuit.
-    exponent : float, default 0.0
+    exponent : float or array_like (3F,), default 0.0
         Rms of each channel's angular-response exponent deviation ``kappa`` (response g(mu) mu^kappa).
         Zero by default: the datasheet curves are the model; a detector behind a window or a
         baffle deviates (Basilisk's CSS model carries the same freedom as its cosine exponent / Kelly
         factor).
-    tempco_per_K : float, default 0.0
+    tempco_per_K : float or array_like (3F,), default 0.0
         Rms of each channel's temperature coefficient of responsivity, 1/K (nominal 0). Silicon
         photodiodes change by roughly +-0.1 %/K in the visible; it matters only when ``simulate`` is told a
         cube temperature other than the reference.
+    channel_alignment_deg : float or array_like (3F,), default 0.0
+        Rms tilt of each channel's own normal along each tangent axis, deg, independent between channels
+        (on top of its face's ``alignment_deg``). Zero by default (a face's detectors tilt together); a
+        calibration, which finds every channel's normal on its own, leaves such errors.
 
     Raises
     ------
     ValueError
-        If a field is not a number, not finite or negative.
+        If a field is not a number or a 1-D array of numbers, or a value is not finite or negative.
 
     References
     ----------
@@ -150,10 +169,14 @@ class Tolerances:
 
     Examples
     --------
+    >>> import numpy as np
     >>> from pilsencube.sensors import Tolerances
     >>> tolerances = Tolerances()
     >>> f"gain {tolerances.gain:.0%}, alignment {tolerances.alignment_deg} deg"
     'gain 2%, alignment 0.5 deg'
+    >>> worse_bpw = Tolerances(gain=np.r_[np.full(6, 0.01), np.full(6, 0.03)])  # per photodiode channel
+    >>> worse_bpw.gain.shape
+    (12,)
     """
 
     gain: float = 0.02
@@ -163,15 +186,92 @@ class Tolerances:
     dark_A: float = 0.0
     exponent: float = 0.0
     tempco_per_K: float = 0.0
+    channel_alignment_deg: float = 0.0
 
     def __post_init__(self):
-        for name in ("gain", "alignment_deg", "tps_offset_V", "tps_gain", "dark_A", "exponent", "tempco_per_K"):
+        for name in TOLERANCE_CHANNELS:
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-                raise ValueError(f"Tolerances.{name} must be a number, got {type(value).__name__}")
-            if not (np.isfinite(value) and value >= 0):
+            try:
+                array = None if value is None or isinstance(value, (str, bytes)) else np.asarray(value)
+            except (TypeError, ValueError):
+                array = None
+            if array is None or array.dtype.kind not in "iuf" or array.ndim > 1 or array.size == 0:
+                raise ValueError(f"Tolerances.{name} must be a number or a 1-D array of numbers, got {value!r}")
+            array = np.array(array, dtype=float)
+            if not (np.all(np.isfinite(array)) and np.all(array >= 0)):
                 raise ValueError(f"Tolerances.{name} must be finite and >= 0, got {value!r}")
-            object.__setattr__(self, name, float(value))
+            if array.ndim == 0:
+                object.__setattr__(self, name, float(array))
+            else:
+                array.setflags(write=False)
+                object.__setattr__(self, name, array)
+
+    def __eq__(self, other):
+        if not isinstance(other, Tolerances):
+            return NotImplemented
+        return all(np.shape(getattr(self, n)) == np.shape(getattr(other, n))
+                   and np.array_equal(getattr(self, n), getattr(other, n)) for n in TOLERANCE_CHANNELS)
+
+    def __hash__(self):
+        return hash(tuple((np.shape(getattr(self, n)), np.asarray(getattr(self, n)).tobytes())
+                          for n in TOLERANCE_CHANNELS))
+
+    @property
+    def is_zero(self):
+        """True when every rms is 0 (no hardware error at all)."""
+        return not any(np.any(getattr(self, n)) for n in TOLERANCE_CHANNELS)
+
+    def for_channels(self, sensors):
+        """The rms of each error, channel by channel, for the sensor head ``sensors``.
+
+        Parameters
+        ----------
+        sensors : SensorSet
+            The head (its number of faces F sets the lengths a per-channel field must have).
+
+        Returns
+        -------
+        dict of ndarray
+            ``"scale"`` (3F,): relative (``gain`` on the photodiodes, ``tps_gain`` on the thermopiles);
+            ``"offset"`` (3F,): A on the photodiodes (``dark_A``), V on the thermopiles
+            (``tps_offset_V``); ``"exponent"`` (3F,); ``"tempco_per_K"`` (3F,), 1/K; ``"face_tilt_rad"``
+            (F,), rad per tangent axis, shared by a face's channels; ``"channel_tilt_rad"`` (3F,), rad per
+            tangent axis, each channel's own.
+
+        Raises
+        ------
+        ValueError
+            If a field given per channel has the wrong length for ``sensors`` (the message names it).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from pilsencube.sensors import NOMINAL, Tolerances
+        >>> rms = Tolerances.only(gain=0.02, tps_gain=np.arange(6) / 100).for_channels(NOMINAL)
+        >>> rms["scale"][[0, 6, 12, 17]].tolist()  # EPD 1, BPW 1, TPS 1, TPS 6
+        [0.02, 0.02, 0.0, 0.05]
+        >>> Tolerances.only(alignment_deg=np.ones(4)).for_channels(NOMINAL)
+        Traceback (most recent call last):
+        ...
+        ValueError: Tolerances.alignment_deg has 4 values; a head of 6 faces takes a number or 6 (one per face)
+        """
+        f = sensors.n_faces
+        sizes = {"photo": (2 * f, "one per photodiode channel"), "tps": (f, "one per thermopile"),
+                 "face": (f, "one per face"), "channel": (3 * f, "one per channel")}
+        rms = {}
+        for name, kind in TOLERANCE_CHANNELS.items():
+            value = getattr(self, name)
+            size, what = sizes[kind]
+            if np.ndim(value) and np.size(value) != size:
+                raise ValueError(f"Tolerances.{name} has {np.size(value)} values; a head of {f} faces takes a "
+                                 f"number or {size} ({what})")
+            rms[name] = np.broadcast_to(np.asarray(value, dtype=float), (size,))
+        photo = np.arange(3 * f) < 2 * f
+        return {"scale": np.where(photo, np.resize(rms["gain"], 3 * f), np.tile(rms["tps_gain"], 3)),
+                "offset": np.where(photo, np.resize(rms["dark_A"], 3 * f), np.tile(rms["tps_offset_V"], 3)),
+                "exponent": np.array(rms["exponent"]), "tempco_per_K": np.array(rms["tempco_per_K"]),
+                "face_tilt_rad": np.radians(rms["alignment_deg"]),
+                "channel_tilt_rad": np.radians(rms["channel_alignment_deg"])}
 
     @classmethod
     def none(cls):
@@ -511,7 +611,10 @@ class SensorSet:
         ``alignment_deg``, faces independent); every photodiode channel gets its own relative scale error
         (``gain``) and dark offset (``dark_A``), every thermopile its gain (``tps_gain``) and output offset
         (``tps_offset_V``); every channel its response exponent (``exponent``) and temperature coefficient
-        (``tempco_per_K``). Errors add to the present values; faults are kept.
+        (``tempco_per_K``), and its own normal's tilt (``channel_alignment_deg``, drawn last, only when it
+        is not 0: a cube drawn without it is the one drawn before that field existed). A field given per
+        channel or per face (:meth:`Tolerances.for_channels`) gives each its own rms. Errors add to the
+        present values; faults are kept.
 
         Parameters
         ----------
@@ -528,7 +631,8 @@ class SensorSet:
         Raises
         ------
         ValueError
-            If ``tolerances`` is not a :class:`Tolerances` or ``rng`` not a ``numpy.random.Generator``.
+            If ``tolerances`` is not a :class:`Tolerances`, a per-channel field's length not this head's
+            (:meth:`Tolerances.for_channels`) or ``rng`` not a ``numpy.random.Generator``.
 
         Examples
         --------
@@ -543,14 +647,15 @@ class SensorSet:
         if not isinstance(rng, np.random.Generator):
             raise ValueError("rng must be a numpy.random.Generator (numpy.random.default_rng(seed))")
         f, n = self.n_faces, self.n_channels
-        photo = np.arange(n) < 2 * f
-        tilt = np.radians(tolerances.alignment_deg) * rng.standard_normal((f, 2))
+        rms = tolerances.for_channels(self)
+        tilt = rms["face_tilt_rad"][:, None] * rng.standard_normal((f, 2))
         normals = tilted(self.normals, tilt[self.face_of_channel])
-        gain_sigma = np.where(photo, tolerances.gain, tolerances.tps_gain)
-        scale = self.scale * (1.0 + gain_sigma * rng.standard_normal(n))
-        offset = self.offset + np.where(photo, tolerances.dark_A, tolerances.tps_offset_V) * rng.standard_normal(n)
-        exponent = self.exponent + tolerances.exponent * rng.standard_normal(n)
-        tempco = self.tempco_per_K + tolerances.tempco_per_K * rng.standard_normal(n)
+        scale = self.scale * (1.0 + rms["scale"] * rng.standard_normal(n))
+        offset = self.offset + rms["offset"] * rng.standard_normal(n)
+        exponent = self.exponent + rms["exponent"] * rng.standard_normal(n)
+        tempco = self.tempco_per_K + rms["tempco_per_K"] * rng.standard_normal(n)
+        if np.any(rms["channel_tilt_rad"]):
+            normals = tilted(normals, rms["channel_tilt_rad"][:, None] * rng.standard_normal((n, 2)))
         return replace(self, normals=normals, scale=scale, offset=offset, exponent=exponent, tempco_per_K=tempco)
 
     def moved(self, normal_tilt_rad=None, scale=None, offset=None, exponent=None):
@@ -742,9 +847,11 @@ def hardware_covariance(derivatives, tolerances, sensors):
     derivatives : dict of ndarray, each (..., 3F)
         Each channel's reading's derivative with respect to its own parameter: ``"scale"`` (per unit of
         relative scale), ``"offset"`` (per A or V), ``"exponent"``, and ``"tilt"`` (..., 2, 3F) with
-        respect to its face's tilt along the two tangent axes (rad). Missing keys count as zero.
+        respect to its normal's tilt along the two tangent axes (rad). Missing keys count as zero.
     tolerances : Tolerances
-        The rms of each hardware error (P, diagonal; a face's tilt shared by its channels).
+        The rms of each hardware error (P, diagonal; a face's tilt ``alignment_deg`` shared by its
+        channels, ``channel_alignment_deg`` each channel's own), a number or per channel
+        (:meth:`Tolerances.for_channels`).
     sensors : SensorSet
         Which channels are photodiodes and which face each is on.
 
@@ -754,6 +861,11 @@ def hardware_covariance(derivatives, tolerances, sensors):
         The consider covariance's hardware part, in the readings' units squared (A^2, V^2); add the
         noise's diagonal R for the readings' covariance.
 
+    Raises
+    ------
+    ValueError
+        If a per-channel field of ``tolerances`` has the wrong length for ``sensors``.
+
     Examples
     --------
     >>> import numpy as np
@@ -762,20 +874,24 @@ def hardware_covariance(derivatives, tolerances, sensors):
     >>> cov.shape, f"{np.sqrt(cov[0, 0]) * 1e6:.1f} uA"
     ((18, 18), '2.0 uA')
     """
-    f, n = sensors.n_faces, sensors.n_channels
-    photo = np.arange(n) < 2 * f
+    n = sensors.n_channels
+    rms = tolerances.for_channels(sensors)
     diagonal = 0.0
-    if "scale" in derivatives:
-        diagonal = diagonal + (np.where(photo, tolerances.gain, tolerances.tps_gain) * derivatives["scale"]) ** 2
-    if "offset" in derivatives:
-        diagonal = diagonal + (np.where(photo, tolerances.dark_A, tolerances.tps_offset_V) * derivatives["offset"]) ** 2
-    if "exponent" in derivatives:
-        diagonal = diagonal + (tolerances.exponent * derivatives["exponent"]) ** 2
+    for kind in ("scale", "offset", "exponent"):
+        if kind in derivatives:
+            diagonal = diagonal + (rms[kind] * derivatives[kind]) ** 2
+    if "tilt" in derivatives and np.any(rms["channel_tilt_rad"]):
+        diagonal = diagonal + np.sum((rms["channel_tilt_rad"] * derivatives["tilt"]) ** 2, axis=-2)
     cov = np.asarray(diagonal)[..., None, None] * np.eye(n) if np.ndim(diagonal) == 0 else \
         np.asarray(diagonal)[..., :, None] * np.eye(n)
-    if "tilt" in derivatives and tolerances.alignment_deg > 0:
+    if "tilt" in derivatives and np.any(rms["face_tilt_rad"]):
         tilt = derivatives["tilt"]  # (..., 2, 3F)
-        same_face = sensors.face_of_channel[:, None] == sensors.face_of_channel[None, :]
+        face = sensors.face_of_channel
+        same_face = face[:, None] == face[None, :]
         outer = np.einsum("...ai,...aj->...ij", tilt, tilt)
-        cov = cov + np.radians(tolerances.alignment_deg) ** 2 * outer * same_face
+        if np.ndim(tolerances.alignment_deg) == 0:  # one rms for every face (as before per-face values)
+            variance = np.radians(tolerances.alignment_deg) ** 2
+        else:
+            variance = rms["face_tilt_rad"][face][:, None] * rms["face_tilt_rad"][face][None, :]
+        cov = cov + variance * outer * same_face
     return cov

@@ -1,10 +1,11 @@
 """The command line as a shell user meets it: pipes, plain-ASCII terminals, stdout for the header."""
+import io
 import json
-import os
 import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 import pilsencube as pc
 from pilsencube import lut
@@ -12,13 +13,6 @@ from pilsencube import thesis_data as td
 from pilsencube.attitude.onboard import earth_threshold_C
 from pilsencube.attitude.thesis import azel_from_codes, thesis_codes, thesis_estimate
 from pilsencube.cli import main
-
-CLI = [sys.executable, "-m", "pilsencube.cli"]
-
-
-def _run(args, env=None, **kwargs):
-    return subprocess.run(CLI + args, capture_output=True, text=True, env={**os.environ, **(env or {})}, **kwargs)
-
 
 def test_a_closed_pipe_ends_quietly():
     vectors = " ".join(["0CCFFE7F"] * 5000)
@@ -28,24 +22,29 @@ def test_a_closed_pipe_ends_quietly():
     assert run.stderr == ""  # no BrokenPipeError traceback
 
 
-def test_an_ascii_terminal_gets_replacement_characters():
-    run = _run(["decode", "0CCFFE7F"], env={"PYTHONIOENCODING": "ascii"})
-    assert run.returncode == 0 and "Traceback" not in run.stderr
-    assert "azimuth 32.5?" in run.stdout
+def test_an_ascii_terminal_gets_replacement_characters(monkeypatch):
+    # In-process (an interpreter start costs ~2 s): stdout as PYTHONIOENCODING=ascii makes it, strict ASCII.
+    terminal = io.TextIOWrapper(io.BytesIO(), encoding="ascii", errors="strict", write_through=True)
+    monkeypatch.setattr(sys, "stdout", terminal)
+    assert main(["decode", "0CCFFE7F"]) == 0
+    assert "azimuth 32.5?" in terminal.buffer.getvalue().decode("ascii")
 
 
-def test_the_header_goes_to_stdout_with_a_dash(tmp_path):
-    run = _run(["lut", "--c", "-"])
-    assert run.returncode == 0 and run.stderr == ""
-    assert "#include <stdint.h>" in run.stdout and "wrote" not in run.stdout
-    to_file = _run(["lut", "--c", str(tmp_path / "lut.h")])
-    assert to_file.stdout == "" and "wrote" in to_file.stderr
-    assert (tmp_path / "lut.h").read_text() == run.stdout
+def test_the_header_goes_to_stdout_with_a_dash(tmp_path, capsys):
+    assert main(["lut", "--c", "-"]) == 0
+    run = capsys.readouterr()
+    assert run.err == ""
+    assert "#include <stdint.h>" in run.out and "wrote" not in run.out
+    assert main(["lut", "--c", str(tmp_path / "lut.h")]) == 0
+    to_file = capsys.readouterr()
+    assert to_file.out == "" and "wrote" in to_file.err
+    assert (tmp_path / "lut.h").read_text() == run.out
 
 
-def test_version():
-    run = _run(["--version"])
-    assert run.returncode == 0 and run.stdout.strip() == f"pilsencube {pc.__version__}"
+def test_version(capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main(["--version"])
+    assert exit_.value.code == 0 and capsys.readouterr().out.strip() == f"pilsencube {pc.__version__}"
 
 
 def _sun_words(scene, onboard=False):

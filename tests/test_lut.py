@@ -90,62 +90,69 @@ EXHAUSTIVE_PROGRAM = r"""
 #include "pilsencube_lut.h"
 
 /* Every 30-bit word against Python's exports: the azimuth of each (c1, c2, c3, c4) with faces 5 and 6
- * unused, the elevation of each (c5, c6) with faces 1-4 unused (row 0) or face 1 lit (row 1). Python
+ * unused, the elevation of each (c5, c6) with faces 1-4 unused (row 0) or a side face lit (row 1). Python
  * computes both, and the test checks it against this factorisation on random words; here each word
  * must give exactly that, or PC_UNDEFINED when a code is 20-30 or more than three faces are lit.
+ * The words are walked as (faces 1-4) x (faces 5, 6), each half's validity and lit count found once.
  * Bits 30-31: a stride of words. */
 static int32_t az_ref[1u << 20];
 static int32_t el_ref[2][1024];
+static unsigned char low_ok[4][1024]; /* [faces 1-4 lit][c5, c6]: valid and at most three lit in all */
 
-static int valid_word(unsigned long v)
+static int valid_codes(unsigned long v, unsigned faces)
 {
     unsigned face;
-    if (v >> 30) return 0;
-    for (face = 0; face < 6u; ++face) {
+    for (face = 0; face < faces; ++face) {
         unsigned long c = (v >> (5u * face)) & 31u;
         if (c >= 20u && c <= 30u) return 0;
     }
     return 1;
 }
 
-static unsigned lit_count(unsigned long v)
+static unsigned lit_count(unsigned long v, unsigned faces)
 {
     unsigned face, n = 0;
-    for (face = 0; face < 6u; ++face) n += ((v >> (5u * face)) & 31u) < 19u;
+    for (face = 0; face < faces; ++face) n += ((v >> (5u * face)) & 31u) < 19u;
     return n;
 }
 
-static int side_lit(unsigned long v)
+static unsigned long check(unsigned long v, long az, long el, unsigned long bad)
 {
-    unsigned face;
-    for (face = 2u; face < 6u; ++face) {
-        if (((v >> (5u * face)) & 31u) < 19u) return 1;
-    }
-    return 0;
-}
-
-static unsigned long check(unsigned long v, unsigned long bad)
-{
-    int ok = valid_word(v) && lit_count(v) <= 3u;
-    long az = ok ? az_ref[(v >> 10) & 0xFFFFFu] : PC_UNDEFINED;
-    long el = ok ? el_ref[side_lit(v)][v & 1023u] : PC_UNDEFINED;
-    if (pc_azimuth_cdeg((uint32_t)v) != az || pc_elevation_cdeg((uint32_t)v) != el) {
-        if (bad < 5) printf("0x%08lX %ld %ld\n", v, (long)pc_azimuth_cdeg((uint32_t)v),
-                            (long)pc_elevation_cdeg((uint32_t)v));
-        return 1;
-    }
-    return 0;
+    long c_az = pc_azimuth_cdeg((uint32_t)v), c_el = pc_elevation_cdeg((uint32_t)v);
+    if (c_az == az && c_el == el) return 0;
+    if (bad < 5) printf("0x%08lX %ld %ld\n", v, c_az, c_el);
+    return 1;
 }
 
 int main(int argc, char **argv)
 {
-    unsigned long v, bad = 0, high;
+    unsigned long hi, lo, v, bad = 0, high;
+    unsigned lit;
     FILE *f = fopen(argv[argc - 1], "rb");
     if (!f || fread(az_ref, sizeof az_ref, 1, f) != 1 || fread(el_ref, sizeof el_ref, 1, f) != 1) return 2;
     fclose(f);
-    for (v = 0; v < (1ul << 30); ++v) bad += check(v, bad);
+    for (lit = 0; lit < 4u; ++lit)
+        for (lo = 0; lo < 1024u; ++lo) low_ok[lit][lo] = valid_codes(lo, 2u) && lit + lit_count(lo, 2u) <= 3u;
+    for (hi = 0; hi < (1ul << 20); ++hi) {
+        unsigned hi_lit = lit_count(hi, 4u);
+        int hi_ok = valid_codes(hi, 4u) && hi_lit <= 3u;
+        const unsigned char *ok = low_ok[hi_ok ? hi_lit : 0];
+        const int32_t *el = el_ref[hi_lit > 0];
+        int32_t az = az_ref[hi];
+        unsigned long n = 0;
+        for (lo = 0; lo < 1024u; ++lo) { /* branch-free: the count only */
+            uint32_t w = (uint32_t)((hi << 10) | lo);
+            int good = hi_ok & ok[lo];
+            n += (pc_azimuth_cdeg(w) != (good ? az : PC_UNDEFINED))
+                 | (pc_elevation_cdeg(w) != (good ? el[lo] : PC_UNDEFINED));
+        }
+        for (lo = 0; n && lo < 1024u; ++lo) { /* a mismatch: again, word by word, to print the first few */
+            int good = hi_ok & ok[lo];
+            bad += check((hi << 10) | lo, good ? az : PC_UNDEFINED, good ? el[lo] : PC_UNDEFINED, bad);
+        }
+    }
     for (high = 1; high < 4; ++high)
-        for (v = 0; v < (1ul << 30); v += 4099u) bad += check(v | (high << 30), bad);
+        for (v = 0; v < (1ul << 30); v += 4099u) bad += check(v | (high << 30), PC_UNDEFINED, PC_UNDEFINED, bad);
     printf("mismatches %lu\n", bad);
     return 0;
 }
@@ -179,19 +186,33 @@ def test_python_lookup_is_the_factorised_tables(rule, rng):
     assert lut.lookup_cdeg(np.array([0x33F2FD5F]), rule)[0][0] == lut.UNDEFINED  # face 1 code 25: a bit flip
 
 
+@pytest.fixture(scope="module")
+def exhaustive_walks(tmp_path_factory):
+    """The walk over every word, compiled once per rule and started for both rules at once (two processes:
+    a CI machine's two cores); each test waits for its rule's answer."""
+    runs = {}
+    for rule in lut.RULES:
+        folder = tmp_path_factory.mktemp(f"walk_{rule}")
+        (folder / "pilsencube_lut.h").write_text(lut.c_header(rule))
+        (folder / "walk.c").write_text(EXHAUSTIVE_PROGRAM)
+        az_ref, el_ref = _factorised_tables(rule)
+        (folder / "ref.bin").write_bytes(az_ref.astype("<i4").tobytes() + el_ref.astype("<i4").tobytes())
+        exe = folder / "walk"
+        subprocess.run(["gcc", "-std=c99", "-pedantic", "-O3", "-Wall", "-Wextra", "-Werror", "-I", str(folder),
+                        str(folder / "walk.c"), "-o", str(exe)], check=True, capture_output=True, text=True)
+        runs[rule] = subprocess.Popen([str(exe), str(folder / "ref.bin")], stdout=subprocess.PIPE, text=True)
+    yield runs
+    for run in runs.values():
+        if run.poll() is None:
+            run.kill()
+            run.wait()
+
+
 @pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc (Debian's build-essential)")
 @pytest.mark.parametrize("rule", lut.RULES)
-def test_c_header_agrees_with_python_on_every_vector(tmp_path, rule):
-    header = tmp_path / "pilsencube_lut.h"
-    header.write_text(lut.c_header(rule))
-    (tmp_path / "walk.c").write_text(EXHAUSTIVE_PROGRAM)
-    az_ref, el_ref = _factorised_tables(rule)
-    (tmp_path / "ref.bin").write_bytes(az_ref.astype("<i4").tobytes() + el_ref.astype("<i4").tobytes())
-    exe = tmp_path / "walk"
-    subprocess.run(["gcc", "-std=c99", "-pedantic", "-O2", "-Wall", "-Wextra", "-Werror", "-I", str(tmp_path),
-                    str(tmp_path / "walk.c"), "-o", str(exe)], check=True, capture_output=True, text=True)
-    run = subprocess.run([str(exe), str(tmp_path / "ref.bin")], capture_output=True, text=True, timeout=600)
-    assert run.returncode == 0 and run.stdout.strip().endswith("mismatches 0"), run.stdout
+def test_c_header_agrees_with_python_on_every_vector(exhaustive_walks, rule):
+    stdout, _ = exhaustive_walks[rule].communicate(timeout=600)
+    assert exhaustive_walks[rule].returncode == 0 and stdout.strip().endswith("mismatches 0"), stdout
 
 
 WORDS_NO_SOURCE = {int(q.pack(codes)): text for codes, text in (

@@ -8,16 +8,20 @@ estimator assumes a uniform Earth: "ml" fits one albedo and one temperature per 
 earth_temperature_K None), "vector" and "onboard" are told 0.30 and 288 K. "ml_spread" is "ml" told how
 far the Earth may be from uniform: the clouds' statistics (earth_map.EarthSpread.of_clouds(): rms albedo
 0.09, rms OLR 21.5 W/m^2, correlation 1000 km), not the map; carried into its readings' covariance
-(likelihood.earth_covariance), over either Earth.
+(likelihood.earth_covariance), over either Earth. "ml_spread_climatology" adds the climatology's large-scale
+variation as a second, independent spread (EarthSpread.of_climatology(): the zonal albedo and OLR at an
+unknown place and orientation, rms 0.112 and 28.6 W/m^2, correlation 3678 km); "ml_fitted_gradient" instead
+fits an albedo gradient across the cap with the directions (EarthSpread.fitted_gradient(), a flat prior),
+the clouds' spread on top.
 
 Reported: the albedo's photocurrents per face (BPW, faces the sunlit ground reaches by >= 1 % of the
 brightest face's) mapped against uniform (median and p95 of the relative difference); each estimator's Sun
 and Earth error (median, p95, undetermined) on the sunlit samples, both Earths; ML's coverage P(err <= 1
-sigma); the issue's target: the best estimator's Sun p95 on the mapped orbit within 2 x its uniform-Earth p95,
-and its 1 sigma covering the truth 0.55-0.75 of the time (both on the samples it determines: ML reports NaN
-where its fit fails the chi-square test, and over the mapped Earth that is most of them), with at most 5 %
-of the sunlit samples undetermined. The best: of the estimators that leave at most 5 % of the
-mapped orbit's sunlit samples without a Sun, the one with the smallest mapped Sun p95.
+sigma) and P(err <= 3 sigma), Sun and Earth; the issue's target: the best estimator's Sun p95 on the mapped
+orbit within 2 x its uniform-Earth p95, and its 1 sigma covering the truth 0.55-0.75 of the time (both on the
+samples it determines: ML reports NaN where its fit fails the chi-square test, and over the mapped Earth that
+is most of them), with at most 5 % of the sunlit samples undetermined. The best: of the estimators that leave
+at most 5 % of the mapped orbit's sunlit samples without a Sun, the one with the smallest mapped Sun p95.
 
 Run: .venv/bin/python benchmarks/mapped_earth.py [STEP_S] [SEED]   (defaults 6.0 s, 1; prints a table, then
 JSON). Targets are reported, not asserted.
@@ -33,13 +37,16 @@ from pilsencube import calibration, earth_map, evaluate
 from pilsencube.earth_map import EarthSpread
 from pilsencube.electronics import electronics_for
 
-METHODS = {"ml": {"albedo": None, "earth_temperature_K": None},
-           "ml_spread": {"albedo": None, "earth_temperature_K": None, "earth_spread": EarthSpread.of_clouds()},
+FREE = {"albedo": None, "earth_temperature_K": None}
+METHODS = {"ml": FREE,
+           "ml_spread": {**FREE, "earth_spread": EarthSpread.of_clouds()},
+           "ml_spread_climatology": {**FREE, "earth_spread": EarthSpread.of_clouds() + EarthSpread.of_climatology()},
+           "ml_fitted_gradient": {**FREE, "earth_spread": EarthSpread.of_clouds() + EarthSpread.fitted_gradient()},
            "vector": {}, "onboard": {}}
 #: Only the ML rows are told the circuit (its noise model); the others take the readings as they are.
-TOLD_CIRCUIT = {"ml", "ml_spread"}
+TOLD_CIRCUIT = {"ml", "ml_spread", "ml_spread_climatology", "ml_fitted_gradient"}
 #: The estimator each row runs (pilsencube.estimate's method).
-METHOD_OF = {"ml_spread": "ml"}
+METHOD_OF = {"ml_spread": "ml", "ml_spread_climatology": "ml", "ml_fitted_gradient": "ml"}
 #: The target's "few undetermined": at most this fraction of the sunlit samples without a Sun.
 MAX_UNDETERMINED = 0.05
 
@@ -51,6 +58,7 @@ def stats(err, sigma=None):
            "undetermined": float(np.mean(~ok))}
     if sigma is not None:
         out["within_1sigma"] = float(np.mean(err[ok] <= sigma[ok]))
+        out["within_3sigma"] = float(np.mean(err[ok] <= 3 * sigma[ok]))
     return out
 
 
@@ -108,12 +116,16 @@ def main(step_s=6.0, seed=1):
     best = min(usable or METHODS, key=lambda m: result["estimators"][m]["mapped"]["sun"]["p95"])
     mapped, uniform = (result["estimators"][best][k]["sun"] for k in ("mapped", "uniform"))
     coverage = mapped.get("within_1sigma", np.nan)
+    earth = result["estimators"][best]["mapped"]["earth"]
     result["target"] = {"best": best, "sun_p95_ratio": mapped["p95"] / uniform["p95"],
                         "within_2x": bool(mapped["p95"] <= 2 * uniform["p95"]),
                         "undetermined_mapped": mapped["undetermined"], "undetermined_uniform": uniform["undetermined"],
                         "few_undetermined": bool(mapped["undetermined"] <= MAX_UNDETERMINED),
                         "coverage_mapped": None if np.isnan(coverage) else coverage,
-                        "coverage_ok": bool(0.55 <= coverage <= 0.75)}
+                        "coverage_ok": bool(0.55 <= coverage <= 0.75),
+                        "coverage_3sigma_mapped": mapped.get("within_3sigma"),
+                        "earth_coverage_mapped": earth.get("within_1sigma"),
+                        "earth_coverage_3sigma_mapped": earth.get("within_3sigma")}
     return result
 
 
@@ -126,14 +138,15 @@ def report(result):
     change = result["face_albedo_change"]
     print(f"BPW albedo current, mapped vs uniform, {change['faces']} lit faces: median {change['median']:+.1%}, "
           f"|median| {change['median_abs']:.1%}, |p95| {change['p95_abs']:.1%}")
-    print(f"{'':10s} {'Earth':8s} {'Sun med':>8s} {'p95':>8s} {'undet':>6s} {'1sig':>5s}   {'Earth med':>9s} "
-          f"{'p95':>8s} {'1sig':>5s}")
+    print(f"{'':22s} {'Earth':8s} {'Sun med':>8s} {'p95':>8s} {'undet':>6s} {'1sig':>5s} {'3sig':>5s}   "
+          f"{'Earth med':>9s} {'p95':>8s} {'1sig':>5s} {'3sig':>5s}")
     for method, row in result["estimators"].items():
         for name, r in row.items():
             s, e = r["sun"], r["earth"]
-            print(f"{method:10s} {name:8s} {s['median']:8.3f} {s['p95']:8.3f} {s['undetermined']:6.1%} "
-                  f"{s.get('within_1sigma', np.nan):5.2f}   {e['median']:9.3f} {e['p95']:8.3f} "
-                  f"{e.get('within_1sigma', np.nan):5.2f}")
+            print(f"{method:22s} {name:8s} {s['median']:8.3f} {s['p95']:8.3f} {s['undetermined']:6.1%} "
+                  f"{s.get('within_1sigma', np.nan):5.2f} {s.get('within_3sigma', np.nan):5.2f}   "
+                  f"{e['median']:9.3f} {e['p95']:8.3f} {e.get('within_1sigma', np.nan):5.2f} "
+                  f"{e.get('within_3sigma', np.nan):5.2f}")
     print("Vector estimator's Sun p95 (deg) by region, uniform -> mapped:")
     for band, r in result["vector_sun_p95_by_region"].items():
         print(f"  {band:40s} {r['samples']:5d} samples  {r['uniform']:7.3f} -> {r['mapped']:7.3f}")
@@ -142,7 +155,9 @@ def report(result):
           f"on the samples it determines ({1 - t['undetermined_mapped']:.1%} mapped, "
           f"{1 - t['undetermined_uniform']:.1%} uniform; <= {MAX_UNDETERMINED:.0%} undetermined: "
           f"{t['few_undetermined']}); P(err <= 1 sigma) mapped = {t['coverage_mapped'] or np.nan:.2f} "
-          f"(0.55-0.75: {t['coverage_ok']})")
+          f"(0.55-0.75: {t['coverage_ok']}), within 3 sigma {t['coverage_3sigma_mapped'] or np.nan:.3f}; Earth "
+          f"within 1 sigma {t['earth_coverage_mapped'] or np.nan:.2f}, 3 sigma "
+          f"{t['earth_coverage_3sigma_mapped'] or np.nan:.3f}")
 
 
 if __name__ == "__main__":

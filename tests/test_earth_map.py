@@ -134,6 +134,39 @@ def test_a_uniform_map_reproduces_the_uniform_earth():
     np.testing.assert_allclose(pc.simulate(hotter).tps_C, pc.simulate(scene, earth_map=other).tps_C, atol=1e-3)
 
 
+def test_a_built_cube_reads_a_map_with_its_own_hardware():
+    # A built cube (gains, tilted normals, dark currents, exponents) over the uniform map reads as over the
+    # uniform Earth; over a cloudy map, a cube built all but exactly as designed reads as the designed cube
+    # does, and one channel's gain scales that channel's mapped reading alone.
+    rng = np.random.default_rng(5)
+    scene = _scenes(150, rng, altitude_km=rng.uniform(400, 1500, 150))
+    tolerances = pc.sensors.Tolerances(gain=0.02, alignment_deg=1.0, dark_A=1e-9, exponent=0.05)
+    built = pc.sensors.SensorSet().perturbed(tolerances, np.random.default_rng(0))
+    plain = pc.simulate(scene, sensors=built)
+    mapped = pc.simulate(scene, sensors=built, earth_map=em.uniform_map())
+    for name in ("epd_A", "bpw_A"):
+        a, b = getattr(plain, name), getattr(mapped, name)
+        assert np.max(np.abs(a - b)) <= 1e-5 * np.max(a), name
+    assert np.max(np.abs(plain.tps_C - mapped.tps_C)) < 1e-3  # deg C
+    cloudy = em.cloudy_map(seed=1, resolution_deg=2.0)
+    designed = pc.simulate(scene, earth_map=cloudy)
+    nearly = pc.simulate(scene, earth_map=cloudy, sensors=pc.sensors.SensorSet().moved(scale=np.full(18, 1e-12)))
+    for name in ("epd_A", "bpw_A"):
+        a, b = getattr(designed, name), getattr(nearly, name)
+        assert np.max(np.abs(a - b)) <= 1e-5 * np.max(a), name
+    assert np.max(np.abs(designed.tps_C - nearly.tps_C)) < 1e-3
+    assert np.max(np.abs(designed.bpw_A - pc.simulate(scene, sensors=built, earth_map=cloudy).bpw_A)) > 0
+    step = np.zeros(18)
+    step[7] = 0.02  # BPW 2
+    gained = pc.simulate(scene, earth_map=cloudy, sensors=pc.sensors.SensorSet().moved(scale=step), sun_direct=False)
+    alone = pc.simulate(scene, earth_map=cloudy, sensors=pc.sensors.SensorSet().moved(scale=np.full(18, 1e-12)),
+                        sun_direct=False)
+    seen = alone.bpw_A[:, 1] > 0
+    assert seen.sum() > 20
+    np.testing.assert_allclose(gained.bpw_A[seen, 1] / alone.bpw_A[seen, 1], 1.02, rtol=1e-9)
+    np.testing.assert_allclose(np.delete(gained.bpw_A, 1, axis=1), np.delete(alone.bpw_A, 1, axis=1), rtol=1e-9)
+
+
 def test_mapped_albedo_irradiance_of_a_uniform_map_is_the_uniform_earths():
     rng = np.random.default_rng(8)
     scene = _scenes(200, rng)
@@ -232,9 +265,6 @@ def test_bad_arguments_are_named():
         pc.simulate(located, model="thesis", earth_map=em.uniform_map())
     with pytest.raises(ValueError, match="earth_map must be"):
         pc.simulate(located, earth_map=np.ones((2, 2)))
-    built = pc.sensors.SensorSet().perturbed(pc.sensors.Tolerances(gain=0.02), np.random.default_rng(0))
-    with pytest.raises(ValueError, match="sensor set"):
-        pc.simulate(located, earth_map=em.uniform_map(), sensors=built)
     with pytest.raises(ValueError, match="rotation matrices"):
         pc.Scene(sun=[1.0, 0.0, 0.0], nadir=[0.0, 0.0, -1.0], earth_fixed=2 * np.eye(3))
     with pytest.raises(ValueError, match=r"shape \(\.\.\., 3, 3\)"):
@@ -404,3 +434,62 @@ def test_ml_with_the_clouds_spread_copes_with_a_cloudy_earth():
     again = pc.estimate(first, **{**fit, "altitude_km": scenes.altitude_km[:12]})
     for name in ("sun_az", "sun_el", "earth_az", "earth_el", "sun_sigma_deg", "earth_sigma_deg", "albedo"):
         np.testing.assert_array_equal(getattr(zero, name), getattr(again, name))
+
+
+def test_spreads_add_and_the_climatologys_is_its_own_statistics():
+    from pilsencube import likelihood
+    clouds, climate = em.EarthSpread.of_clouds(), em.EarthSpread.of_climatology()
+    both = clouds + climate
+    assert both.parts == (clouds, climate) and (both + clouds).parts == (clouds, climate, clouds)
+    assert isinstance(both, em.EarthSpread) and not both.is_zero
+    assert (em.EarthSpread(0.0, 0.0) + em.EarthSpread(0.0, 0.0)).is_zero
+    scene = pc.Scene(sun=[0.3, 0.5, 0.81], nadir=[0.2, -0.3, -0.93])
+    np.testing.assert_allclose(likelihood.earth_covariance(scene, None, both),
+                               likelihood.earth_covariance(scene, None, clouds)
+                               + likelihood.earth_covariance(scene, None, climate), rtol=1e-12)
+    # The climatology's own statistics over the sphere (area-weighted, on a 0.5-deg map): the rms of its
+    # albedo and OLR, their correlation, and the albedo's mean squared gradient 2 sigma^2 / L^2.
+    m = em.climatology_map(resolution_deg=0.5)
+    lat = np.radians(m.lat_deg)
+    weights = em._area_weights(lat.size)
+    albedo, olr = m.albedo[:, 0] - m.global_mean()[0], m.olr_W_m2[:, 0] - m.global_mean()[1]
+    assert climate.albedo_rms == pytest.approx(np.sqrt(weights @ albedo**2), rel=1e-3)
+    assert climate.olr_rms_W_m2 == pytest.approx(np.sqrt(weights @ olr**2), rel=1e-3)
+    assert climate.albedo_olr_correlation == pytest.approx(weights @ (albedo * olr) / climate.albedo_rms
+                                                           / climate.olr_rms_W_m2, abs=1e-3)
+    slope = np.gradient(m.albedo[:, 0], lat) / em._EARTH_RADIUS_KM  # per km, along the meridian
+    assert 2 * climate.albedo_rms**2 / climate.correlation_km**2 == pytest.approx(weights @ slope**2, rel=1e-3)
+    with pytest.raises(ValueError, match="also"):
+        em.EarthSpread(also=(both,))
+
+
+def test_a_gradient_part_is_the_readings_change_over_a_plane():
+    # Body frame = Earth-fixed frame: a map whose albedo is 0.30 + 0.05 x_k (x_k the ground point's offset
+    # along the local horizontal axis k, Earth radii) changes the readings by 0.05 J_a x_k; the gradient
+    # part's covariance is s^2 sum_k of their outer products.
+    from pilsencube import likelihood
+    sun, nadir = np.array([0.3, 0.5, 0.81]), np.array([0.2, -0.3, -0.93])
+    sun, nadir = sun / np.linalg.norm(sun), nadir / np.linalg.norm(nadir)
+    scene = pc.Scene(sun=sun, nadir=nadir, earth_fixed=np.eye(3))
+    lat, lon = (np.radians(a) for a in np.meshgrid(*em.map_grid(181, 360), indexing="ij"))
+    ground = np.stack([np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)], axis=-1)
+    olr = np.full(lat.shape, pc.constants.STEFAN_BOLTZMANN_W_M2_K4 * 288.0**4)
+    base = likelihood.stacked(pc.simulate(scene, earth_map=em.EarthMap(albedo=np.full(lat.shape, 0.3),
+                                                                       olr_W_m2=olr)))
+    changes = [likelihood.stacked(pc.simulate(scene, earth_map=em.EarthMap(albedo=0.3 + 0.05 * ground @ axis,
+                                                                           olr_W_m2=olr))) - base
+               for axis in likelihood.tangent_basis(nadir)]
+    expected = 0.2**2 / 0.05**2 * sum(np.outer(c, c) for c in changes)
+    plane = em.EarthSpread(albedo_rms=0.2, olr_rms_W_m2=0.0, gradient=True)
+    cov = likelihood.earth_covariance(scene, None, plane)
+    rms = np.sqrt(np.diagonal(expected))
+    seen = rms > 1e-4 * np.abs(base)  # the channels whose face sees the ground
+    assert seen.sum() >= 12
+    np.testing.assert_allclose(np.sqrt(np.diagonal(cov))[seen], rms[seen], rtol=0.03)
+    scale = np.where(seen, rms, 1.0)
+    assert np.max(np.abs(cov - expected) / np.outer(scale, scale)) < 0.03  # correlations too
+    # The fitted gradient is the same plane with a flat prior; its covariance grows with the prior's square.
+    flat = em.EarthSpread.fitted_gradient()
+    assert flat.gradient and flat.albedo_rms == em.FLAT_GRADIENT_ALBEDO
+    np.testing.assert_allclose(likelihood.earth_covariance(scene, None, flat), (flat.albedo_rms / 0.2) ** 2 * cov,
+                               rtol=1e-9)

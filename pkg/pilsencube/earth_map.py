@@ -68,6 +68,9 @@ CLOUD_SHARPNESS = 2.0
 CLOUD_ALBEDO_CONTRAST = 0.25
 #: :func:`cloudy_map`'s default drop of the OLR from clear to overcast, W/m^2 (illustrative).
 CLOUD_OLR_CONTRAST_W_M2 = 60.0
+#: :meth:`EarthSpread.fitted_gradient`'s prior rms of the albedo gradient, per axis per Earth radius: 50 times
+#: the climatology's (0.19), far beyond what the readings leave of it (a flat prior).
+FLAT_GRADIENT_ALBEDO = 10.0
 #: Random Fourier features of :func:`gaussian_field`.
 FIELD_FEATURES = 512
 #: :func:`cloudy_map` draws its field on a grid no finer than this fraction of the correlation length
@@ -747,12 +750,51 @@ def map_cap_integrals(scene, earth_map, table, rule="azimuthal"):
     >>> kernels.shape, round(float(kernels[0, 0, 5] / 0.3), 2), round(float(kernels[0, 2, 5]), 2)  # sr
     ((1, 3, 6), 2.08, 2.62)
     """
+    cap = cap_quadrature(scene.sun, scene.nadir, scene.altitude_km, rule=rule)
+    albedo, radiance = map_at_nodes(scene, earth_map, cap)
+    lit = np.clip(cap.cos_solar_zenith, 0.0, None)
+    return face_kernels(cap, table, [albedo * lit, radiance, np.ones_like(lit)])
+
+
+def map_at_nodes(scene, earth_map, cap):
+    """The map's albedo and the thermopile's band radiance of its OLR at each node of a cap quadrature.
+
+    Parameters
+    ----------
+    scene : pilsencube.Scene
+        Batch shape ``S``, with its geography (``earth_fixed``).
+    earth_map : EarthMap
+        The map.
+    cap : pilsencube.earth.CapQuadrature
+        Nodes of :func:`pilsencube.earth.cap_quadrature` for ``scene``, M of them.
+
+    Returns
+    -------
+    albedo : ndarray, shape S + (M,)
+        The albedo at each node's ground point (bilinear, :meth:`EarthMap.lookup`), dimensionless.
+    band_radiance : ndarray, shape S + (M,)
+        The thermopile's band radiance of a blackbody of the node's OLR, W m^-2 sr^-1.
+
+    Raises
+    ------
+    ValueError
+        If ``earth_map`` is not an EarthMap or the scene has no geography.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pilsencube as pc
+    >>> from pilsencube.earth_map import map_at_nodes, uniform_map
+    >>> scene = pc.Scene(sun=[0.0, 0.6, 0.8], nadir=[0.0, 0.0, -1.0], earth_fixed=np.eye(3))
+    >>> cap = pc.earth.cap_quadrature(scene.sun, scene.nadir, scene.altitude_km)
+    >>> albedo, radiance = map_at_nodes(scene, uniform_map(albedo=0.25), cap)
+    >>> albedo.shape, float(albedo.min()), float(albedo.max())
+    ((96,), 0.25, 0.25)
+    """
     if not isinstance(earth_map, EarthMap):
         raise ValueError(f"earth_map must be a pilsencube.earth_map.EarthMap, got {type(earth_map).__name__}")
-    cap = cap_quadrature(scene.sun, scene.nadir, scene.altitude_km, rule=rule)
     values = _bilinear(earth_map._sources, *ground_points(scene, cap.directions))
-    lit = np.clip(cap.cos_solar_zenith, 0.0, None)
-    return face_kernels(cap, table, [values[..., 0] * lit, values[..., 1], np.ones_like(lit)])
+    return values[..., 0], values[..., 1]
 
 
 def albedo_irradiance_W_m2(scene, earth_map, solar_constant_W_m2=None):
@@ -1008,6 +1050,17 @@ class EarthSpread:
     point correlated by ``albedo_olr_correlation`` (-1 for clouds, which brighten the albedo and lower
     the OLR together). The readings' covariance it adds is :func:`pilsencube.likelihood.earth_covariance`.
 
+    Independent spreads add (``EarthSpread.of_clouds() + EarthSpread.of_climatology()``): the map is then
+    the sum of independent fields, and their covariances add. The sum is one EarthSpread whose own
+    fields are the first part's; ``parts`` lists them all.
+
+    ``gradient=True`` makes a part a plane instead: the departure ``g . x``, x the ground point's offset
+    from the point below the cube along the local horizontal, in Earth radii, g a Gaussian 2-vector of
+    rms ``albedo_rms`` (and ``olr_rms_W_m2``) per axis, per Earth radius (``correlation_km`` unused). With
+    an rms far beyond what the readings leave of g (:meth:`fitted_gradient`), it is a gradient fitted with
+    the directions: for the linearised fit, least squares with g free gives the directions and their
+    covariance of the fit with this covariance added as its rms grows without bound (a flat prior).
+
     Parameters
     ----------
     albedo_rms : float, default 0.09
@@ -1018,6 +1071,10 @@ class EarthSpread:
         The correlation length L, km (> 0).
     albedo_olr_correlation : float, default -1.0
         Correlation of the albedo's and the OLR's departures at one point, in [-1, 1].
+    gradient : bool, default False
+        A plane across the cap instead of a correlated field (rms per axis per Earth radius).
+    also : tuple of EarthSpread, default ()
+        Further independent spreads added to this one (what ``+`` fills; each without ``also`` of its own).
 
     Examples
     --------
@@ -1029,14 +1086,24 @@ class EarthSpread:
     (0.09, 21.5, 1000.0)
     >>> EarthSpread(0.0, 0.0).is_zero
     True
+
+    The clouds and the climatology's large-scale variation together:
+
+    >>> both = EarthSpread.of_clouds() + EarthSpread.of_climatology()
+    >>> [round(part.correlation_km) for part in both.parts]  # km
+    [1000, 3678]
     """
 
     albedo_rms: float = 0.09
     olr_rms_W_m2: float = 21.5
     correlation_km: float = CLOUD_CORRELATION_KM
     albedo_olr_correlation: float = -1.0
+    gradient: bool = False
+    also: tuple = ()
 
     def __post_init__(self):
+        if not isinstance(self.also, tuple) or not all(isinstance(p, EarthSpread) and not p.also for p in self.also):
+            raise ValueError("also must be a tuple of EarthSpread, each without parts of its own (use +)")
         for name in ("albedo_rms", "olr_rms_W_m2"):
             value = float(getattr(self, name))
             if not np.isfinite(value) or value < 0:
@@ -1047,8 +1114,22 @@ class EarthSpread:
 
     @property
     def is_zero(self):
-        """True when neither the albedo nor the OLR departs: the uniform Earth."""
-        return float(self.albedo_rms) == 0.0 and float(self.olr_rms_W_m2) == 0.0
+        """True when neither the albedo nor the OLR departs, in any part: the uniform Earth."""
+        return all(float(p.albedo_rms) == 0.0 and float(p.olr_rms_W_m2) == 0.0 for p in self.parts)
+
+    @property
+    def parts(self):
+        """The independent spreads this one is the sum of: itself (without ``also``), then ``also``."""
+        own = self if not self.also else EarthSpread(self.albedo_rms, self.olr_rms_W_m2, self.correlation_km,
+                                                     self.albedo_olr_correlation, self.gradient)
+        return (own,) + self.also
+
+    def __add__(self, other):
+        if not isinstance(other, EarthSpread):
+            return NotImplemented
+        first, *rest = self.parts
+        return EarthSpread(first.albedo_rms, first.olr_rms_W_m2, first.correlation_km, first.albedo_olr_correlation,
+                           first.gradient, also=tuple(rest) + other.parts)
 
     @classmethod
     def of_clouds(cls, correlation_km=CLOUD_CORRELATION_KM, cloud_fraction=CLOUD_FRACTION, sharpness=CLOUD_SHARPNESS,
@@ -1095,3 +1176,80 @@ class EarthSpread:
         rms = float(np.sqrt(np.sum(weights * (cloud - np.sum(weights * cloud)) ** 2)))
         return cls(albedo_rms=float(albedo_contrast) * rms, olr_rms_W_m2=float(olr_contrast_W_m2) * rms,
                    correlation_km=float(correlation_km), albedo_olr_correlation=-1.0)
+
+    @classmethod
+    def of_climatology(cls, solar_constant_W_m2=SOLAR_CONSTANT_W_M2):
+        """The climatology's large-scale variation as a spread: its zonal albedo and OLR at an unknown place.
+
+        An estimator that does not know where the cube is, nor where the poles lie in its body frame, sees
+        the climatology (:func:`climatology_albedo`, :func:`climatology_olr_W_m2`) as a field of unknown
+        orientation: the Gaussian field whose variance and mean squared gradient over the sphere are the
+        climatology's. For a zonal field ``sum_l c_l P_l(sin latitude)`` the variance is
+        ``sum c_l^2 / (2l + 1)`` and the mean squared gradient ``sum c_l^2 l (l + 1) / (2l + 1) / R^2``;
+        a Gaussian field of rms sigma and correlation length L has ``2 sigma^2 / L^2``. The albedo's
+        P2 term alone gives ``L = R / sqrt(3)`` (3678 km); the OLR's P2 and P4 terms its rms and, with
+        the albedo's P2, their correlation. What is left across a cap 3000 km wide is chiefly a gradient
+        (its mean is the albedo and temperature the fit takes).
+
+        Parameters
+        ----------
+        solar_constant_W_m2 : float
+            S0 of the energy-balance model, W/m^2.
+
+        Returns
+        -------
+        EarthSpread
+            Rms albedo 0.112, rms OLR 28.6 W/m^2, correlation length 3678 km, albedo-OLR correlation
+            -0.999 (at the default S0).
+
+        References
+        ----------
+        North, Cahalan and Coakley 1981, sec. II.b; Rose, *The Climate Laboratory* (the climatology).
+
+        Examples
+        --------
+        >>> from pilsencube.earth_map import EarthSpread
+        >>> s = EarthSpread.of_climatology()
+        >>> round(s.albedo_rms, 3), round(s.olr_rms_W_m2, 1), round(s.correlation_km)  # 1, W/m^2, km
+        (0.112, 28.6, 3678)
+        >>> round(s.albedo_olr_correlation, 3)
+        -0.999
+        """
+        _, c2, c4 = climatology_legendre_olr_W_m2(solar_constant_W_m2)
+        albedo_var = ALBEDO_A2**2 / 5
+        olr_var = c2**2 / 5 + c4**2 / 9
+        gradient_var = ALBEDO_A2**2 * 6 / 5 / _EARTH_RADIUS_KM**2  # per km^2
+        return cls(albedo_rms=float(np.sqrt(albedo_var)), olr_rms_W_m2=float(np.sqrt(olr_var)),
+                   correlation_km=float(np.sqrt(2 * albedo_var / gradient_var)),
+                   albedo_olr_correlation=float(ALBEDO_A2 * c2 / 5 / np.sqrt(albedo_var * olr_var)))
+
+    @classmethod
+    def fitted_gradient(cls, albedo_per_radius=FLAT_GRADIENT_ALBEDO, olr_W_m2_per_radius=0.0):
+        """A gradient of the albedo (and of the OLR) across the cap, fitted with the directions.
+
+        A ``gradient=True`` part whose rms is far beyond what the readings leave of it (a flat prior): the
+        low-order field ``a0 + g . x`` fitted by least squares, g free (see :class:`EarthSpread`); the mean
+        a0 is the albedo the fit already takes. Add it to a spread for what the plane leaves (the clouds):
+        ``EarthSpread.of_clouds() + EarthSpread.fitted_gradient()``.
+
+        Parameters
+        ----------
+        albedo_per_radius : float
+            The albedo gradient's prior rms per axis, per Earth radius (default
+            :data:`FLAT_GRADIENT_ALBEDO`, 50 times the climatology's); 0: not fitted.
+        olr_W_m2_per_radius : float
+            The same for the OLR, W/m^2 per Earth radius (default 0: not fitted).
+
+        Returns
+        -------
+        EarthSpread
+
+        Examples
+        --------
+        >>> from pilsencube.earth_map import EarthSpread
+        >>> plane = EarthSpread.fitted_gradient()
+        >>> plane.gradient, plane.albedo_rms, plane.olr_rms_W_m2
+        (True, 10.0, 0.0)
+        """
+        return cls(albedo_rms=float(albedo_per_radius), olr_rms_W_m2=float(olr_W_m2_per_radius),
+                   albedo_olr_correlation=0.0, gradient=True)

@@ -618,13 +618,16 @@ def earth_covariance(scene, electronics, spread):
     """The readings' covariance from an unknown map of the Earth: J_a P_a J_a^T, a consider covariance.
 
     ``spread`` (:class:`pilsencube.earth_map.EarthSpread`) describes the map as a Gaussian field about the
-    uniform Earth the scene assumes; J_a are the readings' derivatives with respect to the albedo and
-    the OLR at each node of the cap quadrature (the forward model's, :func:`pilsencube.earth.cap_quadrature`),
-    P_a their covariance between nodes: ``albedo_rms^2 exp(-d^2 / (2 L^2))`` for the albedo, d the chord
-    distance of the two nodes' ground points, the same with ``olr_rms_W_m2`` for the OLR, and their
-    cross-covariance ``albedo_olr_correlation`` times the two rms. What maximum likelihood adds to the
-    noise's covariance R (and to the hardware's, ``tolerances``) with ``earth_spread``: the readings'
-    departures that a map may cause, whitened away as far as they are expected.
+    uniform Earth the scene assumes (or a sum of independent ones, ``spread.parts``, whose covariances add; a
+    ``gradient`` part adds ``sum_k s^2 (J_a x_k)(J_a x_k)^T``, x_k the nodes' offsets along the local
+    horizontal in Earth radii, and likewise for the OLR); J_a are the readings' derivatives with respect to
+    the albedo and the OLR at each node of the cap quadrature (the forward model's,
+    :func:`pilsencube.earth.cap_quadrature`), P_a their covariance between nodes: ``albedo_rms^2 exp(-d^2 / (2
+    L^2))`` for the albedo, d the chord distance of the two nodes' ground points, the same with
+    ``olr_rms_W_m2`` for the OLR, and their cross-covariance ``albedo_olr_correlation`` times the two rms.
+    What maximum likelihood adds to the noise's covariance R (and to the hardware's, ``tolerances``) with
+    ``earth_spread``: the readings' departures that a map may cause, whitened away as far as they are
+    expected.
 
     Parameters
     ----------
@@ -662,8 +665,19 @@ def earth_covariance(scene, electronics, spread):
     """
     albedo, olr, ground = _earth_node_slopes(scene, electronics)
     gap = ground[..., :, None, :] - ground[..., None, :, :]
-    correlation = np.exp(-np.sum(gap**2, axis=-1) / (2 * (1e3 * float(spread.correlation_km)) ** 2))
-    sa, so, r = float(spread.albedo_rms), float(spread.olr_rms_W_m2), float(spread.albedo_olr_correlation)
-    field = np.concatenate([sa * albedo, so * olr], axis=-1)  # (..., 3F, 2M)
-    joint = np.block([[correlation, r * correlation], [r * correlation, correlation]])
-    return field @ joint @ np.swapaxes(field, -1, -2)
+    squared = np.sum(gap**2, axis=-1)
+    # The nodes' offsets along the local horizontal, Earth radii (..., 2, M): a gradient part's plane.
+    offsets = np.einsum("...mi,...ki->...km", ground, tangent_basis(scene.nadir)) / EARTH_RADIUS_M
+    total = 0.0
+    for part in spread.parts:  # independent fields: their covariances add
+        sa, so, r = float(part.albedo_rms), float(part.olr_rms_W_m2), float(part.albedo_olr_correlation)
+        if part.gradient:  # per axis k the columns J_a x_k and J_o x_k, correlated by r
+            a, o = (slopes @ np.swapaxes(offsets, -1, -2) for slopes in (sa * albedo, so * olr))  # (..., 3F, 2)
+            cross = r * a @ np.swapaxes(o, -1, -2)
+            total = total + a @ np.swapaxes(a, -1, -2) + o @ np.swapaxes(o, -1, -2) + cross + np.swapaxes(cross, -1, -2)
+            continue
+        correlation = np.exp(-squared / (2 * (1e3 * float(part.correlation_km)) ** 2))
+        field = np.concatenate([sa * albedo, so * olr], axis=-1)  # (..., 3F, 2M)
+        joint = np.block([[correlation, r * correlation], [r * correlation, correlation]])
+        total = total + field @ joint @ np.swapaxes(field, -1, -2)
+    return total

@@ -15,7 +15,7 @@ from .constants import (DEFAULT_ALTITUDE_KM, EARTH_ALBEDO, EARTH_TEMPERATURE_K, 
                         ZERO_CELSIUS_K)
 from .earth import (CAP_NODES, cap_integrals, cap_quadrature, in_eclipse, interpolate_albedo_kernel,
                     plate_sphere_view_factor, response_table, tabulate_cap_integrals)
-from .earth_map import EarthMap, map_cap_integrals
+from .earth_map import EarthMap, map_at_nodes, map_cap_integrals
 from .geometry import FACE_NORMALS, as_float_array, as_unit_vectors
 from .sensors import FAULT_KINDS, as_sensor_set
 from .spectra import am0_spectrum
@@ -294,7 +294,7 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True, sen
     sensors : pilsencube.sensors.SensorSet, optional
         The hardware that reads the scenes (default: PilsenCUBE as designed, exactly the readings
         without it): each channel's own normal, angular response, scale factor, offset and temperature
-        coefficient (:mod:`pilsencube.sensors`; physical model only; not with ``earth_map``), and its faults.
+        coefficient (:mod:`pilsencube.sensors`; physical model only; over an ``earth_map`` too), and its faults.
         Faults act on the readings as delivered, after ``noise``: ``"off"`` reads zero signal (through ``noise``: the
         circuit's dark reading); ``"stuck_max"`` full scale (with ``noise`` the ADC's top code; without,
         the Sun at normal incidence on that detector); ``"stuck_current"`` the reading of the
@@ -306,7 +306,7 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True, sen
         The cube's temperature per scene (broadcast to ``scene.shape``), K: scales each channel by
         ``1 + tempco_per_K (T - 298.15 K)`` (:class:`pilsencube.sensors.SensorSet`). Default: 298.15 K.
     earth_map : pilsencube.earth_map.EarthMap, optional
-        An Earth that is not uniform (physical model, PilsenCUBE as designed): the albedo and the
+        An Earth that is not uniform (physical model, any ``sensors``): the albedo and the
         outgoing longwave radiation of each ground point the cube sees, looked up in the map at every
         node of the cap quadrature from the scene's geography (``scene.earth_fixed``, which
         :func:`pilsencube.orbit.body_scenes` fills); the scene's ``albedo`` and
@@ -323,8 +323,8 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True, sen
     ValueError
         If ``scene`` is not a Scene, ``model`` not one of :data:`MODELS`, ``noise`` not an Electronics,
         random faults come without ``rng``, or a non-nominal ``sensors`` with ``model="thesis"``; an
-        ``earth_map`` that is not an EarthMap, with ``model="thesis"``, with a non-nominal ``sensors``
-        or with a scene that has no geography.
+        ``earth_map`` that is not an EarthMap, with ``model="thesis"`` or with a scene that has no
+        geography.
 
     References
     ----------
@@ -350,7 +350,7 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True, sen
     sensors = as_sensor_set(sensors)
     hardware = sensors.healthy()
     if earth_map is not None:
-        _check_earth_map(earth_map, scene, model, hardware)
+        _check_earth_map(earth_map, scene, model)
     if hardware.is_nominal:
         if model == "thesis":
             ideal = _simulate_thesis(scene, sun_direct)
@@ -358,7 +358,8 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True, sen
             (ideal,) = _blocked(scene, lambda block: (_simulate_physical(block, sun_direct, earth_map),))
     else:
         _check_sensor_model(model)
-        signals = _sensor_signals(scene, hardware, sun_direct, cube_temperature_K=cube_temperature_K)
+        signals = _sensor_signals(scene, hardware, sun_direct, cube_temperature_K=cube_temperature_K,
+                                  earth_map=earth_map)
         f = hardware.n_faces
         ideal = Readings(epd_A=signals[..., :f], bpw_A=signals[..., f:2 * f],
                          tps_C=det.tps_apparent_temperature_C(signals[..., 2 * f:]), model="physical")
@@ -379,13 +380,11 @@ def simulate(scene, model="physical", noise=None, rng=None, sun_direct=True, sen
     return _faulted(read, sensors, noise, rng)
 
 
-def _check_earth_map(earth_map, scene, model, hardware):
+def _check_earth_map(earth_map, scene, model):
     if not isinstance(earth_map, EarthMap):
         raise ValueError(f"earth_map must be None or a pilsencube.earth_map.EarthMap, got {type(earth_map).__name__}")
     if model != "physical":
         raise ValueError("earth_map needs model='physical' (the thesis's tables have a uniform Earth built in)")
-    if not hardware.is_nominal:
-        raise ValueError("earth_map is not supported with a sensor set other than PilsenCUBE as designed yet")
     if scene.earth_fixed is None:
         raise ValueError("earth_map needs the scene's geography (Scene.earth_fixed; orbit.body_scenes fills it)")
 
@@ -766,8 +765,9 @@ def _joined(pieces, shape):
     return out.reshape(out.shape[:-2] + shape + out.shape[-1:])
 
 
-def _sensor_signals(scene, sensors, sun_direct=True, earths=None, cube_temperature_K=None):
-    """What each channel of ``sensors`` puts out, (..., 3F): A, A, V (``(V,) + ...`` with ``earths``)."""
+def _sensor_signals(scene, sensors, sun_direct=True, earths=None, cube_temperature_K=None, earth_map=None):
+    """What each channel of ``sensors`` puts out, (..., 3F): A, A, V (``(V,) + ...`` with ``earths``; over
+    ``earth_map`` instead of the uniform Earth, if given)."""
     extras = list(earths) if earths is not None else []
     if cube_temperature_K is not None:
         extras.append(np.broadcast_to(as_float_array(cube_temperature_K, "cube_temperature_K"), (1,) + scene.shape))
@@ -775,18 +775,19 @@ def _sensor_signals(scene, sensors, sun_direct=True, earths=None, cube_temperatu
     def compute(block, *variants):
         earth = dict(zip(("albedo", "earth_temperature_K"), variants[:2])) if earths is not None else {}
         temperature = variants[-1][0] if cube_temperature_K is not None else None
-        epd, bpw, radiance = _sensor_outputs(block, sensors, sun_direct, **earth)
+        epd, bpw, radiance = _sensor_outputs(block, sensors, sun_direct, **earth, earth_map=earth_map)
         signals = np.concatenate(np.broadcast_arrays(epd, bpw, det.tps_output_V(radiance)), axis=-1)
         return (sensors.apply(signals, temperature),)
 
     return _blocked(scene, compute, extras)[0]
 
 
-def _sensor_outputs(scene, sensors, sun_direct=True, albedo=None, earth_temperature_K=None):
+def _sensor_outputs(scene, sensors, sun_direct=True, albedo=None, earth_temperature_K=None, earth_map=None):
     """:func:`_physical_outputs` for any sensor head: every channel on its own normal with its own response.
 
     The cap quadrature of :func:`pilsencube.earth.cap_integrals`, each node looked up in the channel's own
-    column of :meth:`pilsencube.sensors.SensorSet.response_table` (nearest row).
+    column of :meth:`pilsencube.sensors.SensorSet.response_table` (nearest row); ``earth_map``: each node
+    with the map's albedo and OLR at its ground point (:func:`pilsencube.earth_map.map_at_nodes`).
     """
     albedo = scene.albedo if albedo is None else albedo
     earth_temperature_K = scene.earth_temperature_K if earth_temperature_K is None else earth_temperature_K
@@ -799,17 +800,23 @@ def _sensor_outputs(scene, sensors, sun_direct=True, albedo=None, earth_temperat
     np.maximum(scaled, 0.0, out=scaled)
     scaled += 0.5
     response = table[scaled.astype(np.int32), np.arange(n)]
-    weights = np.stack([cap.weights_sr * np.clip(cap.cos_solar_zenith, 0.0, None), cap.weights_sr],
-                       axis=-2).astype(np.float32)
-    kernels = (weights @ response).astype(float)  # (..., 2, C), sr
-    albedo_over_pi = np.asarray(albedo)[..., None] / np.pi
-    lit_ground, view = kernels[..., 0, :], kernels[..., 1, :]
+    lit = cap.weights_sr * np.clip(cap.cos_solar_zenith, 0.0, None)
+    if earth_map is None:
+        weights = np.stack([lit, cap.weights_sr], axis=-2).astype(np.float32)
+    else:  # (..., [albedo-weighted lit ground, the OLR's band radiance, Earth view], M)
+        node_albedo, node_radiance = map_at_nodes(scene, earth_map, cap)
+        weights = np.stack([lit * node_albedo, cap.weights_sr * node_radiance, cap.weights_sr],
+                           axis=-2).astype(np.float32)
+    kernels = (weights @ response).astype(float)  # (..., 2 or 3, C), sr (W m^-2 for the OLR's row)
+    albedo_over_pi = np.asarray(albedo)[..., None] / np.pi if earth_map is None else 1.0 / np.pi
+    lit_ground, view = kernels[..., 0, :], kernels[..., -1, :]
     epd = det.EPD365.area_m2 * sun_band["epd"] * albedo_over_pi * lit_ground[..., :f]
     bpw = det.BPW21.area_m2 * sun_band["bpw"] * albedo_over_pi * lit_ground[..., f:2 * f]
     omega = det.tps_weighted_solid_angle_sr()
     earth_view = view[..., 2 * f:]
-    radiance = (sun_band["tps"] * albedo_over_pi * lit_ground[..., 2 * f:]
-                + det.tps_band_radiance(earth_temperature_K)[..., None] * earth_view
+    emitted = (det.tps_band_radiance(earth_temperature_K)[..., None] * earth_view if earth_map is None
+               else kernels[..., 1, 2 * f:])
+    radiance = (sun_band["tps"] * albedo_over_pi * lit_ground[..., 2 * f:] + emitted
                 + det.tps_band_radiance(SPACE_TEMPERATURE_K) * (omega - earth_view)) / omega
     if not sun_direct:
         return epd, bpw, radiance

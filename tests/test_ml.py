@@ -221,3 +221,28 @@ def test_eclipsed_earth_is_determined_and_its_sigma_covers():
     ratio = evaluate.angular_error_deg(e.earth_vector, scenes.nadir) / e.earth_sigma_deg
     assert np.all(np.isfinite(ratio)), "every eclipsed Earth determined"
     assert 0.45 <= np.mean(ratio <= 1) <= 0.8 and np.mean(ratio <= 3) >= 0.95
+
+
+def test_mirrored_explanations_widen_sigma_on_thesis_model_readings(monkeypatch):
+    """The thesis's tables see the Earth (and the Sun) nearly alike on either side of a face plane: a fit
+    that starts on the wrong side stays there, many sigma off. Fits from the mirrored starts (the cube's
+    symmetries near each direction) that explain the readings as well widen the 1-sigma to cover them."""
+    from pilsencube.attitude import ml
+    rng = np.random.default_rng(1)
+    scenes = evaluate.uniform_scenes(300, rng)
+    circuit = electronics_for(pc.simulate(scenes, model="thesis"))
+    read = pc.simulate(scenes, model="thesis", noise=circuit, rng=rng)
+    told = {"method": "ml", "model": "thesis", "albedo": None, "earth_temperature_K": None, "electronics": circuit}
+    lit = ~scenes.eclipsed
+
+    def within_3_sigma(e):
+        sun = (evaluate.angular_error_deg(e.sun_vector, scenes.sun) / e.sun_sigma_deg)[lit]
+        earth = evaluate.angular_error_deg(e.earth_vector, scenes.nadir) / e.earth_sigma_deg
+        return [np.mean(r[np.isfinite(r)] <= 3) for r in (sun, earth)]
+
+    searched = pc.estimate(read, **told)
+    monkeypatch.setattr(ml, "_mirror_ambiguity", lambda *args: None)
+    unsearched = pc.estimate(read, **told)
+    assert within_3_sigma(unsearched)[1] < 0.95, "the premise: confident Earths far off"
+    assert min(within_3_sigma(searched)) >= 0.98
+    assert np.array_equal(np.isnan(searched.earth_az), np.isnan(unsearched.earth_az)), "none made undetermined"

@@ -14,7 +14,10 @@ nadir and the temperature with the Sun held behind the Earth (its unknown place 
 covariance). Scenes whose fit does not explain the
 readings (chi-square above its 99.9 % point) are fitted again from the two corners of the cube that
 explain them best, and the best fit kept; those still unexplained and still moving when their iterations
-ran out go on from it (a fresh Jacobian, :data:`CONTINUE_ITERATIONS` more). Reported: the fit, its 1-sigma
+ran out go on from it (a fresh Jacobian, :data:`CONTINUE_ITERATIONS` more). Consistent fits are tried
+from their mirror images too (the cube's symmetries near each direction, :data:`SYMMETRIES`), where the
+readings do not already tell those apart; where one explains the readings as well and lies far off,
+the 1-sigma widens to cover it (the thesis's tables are nearly symmetric so). Reported: the fit, its 1-sigma
 uncertainty from the Fisher information at the solution, and NaN where the fit is still inconsistent
 with the noise, or the readings do not determine a direction (the Sun in eclipse or dark photodiodes; the Earth with six
 equal thermopiles, which leave the Sun as the photodiodes see it; a 1-sigma above :data:`UNDETERMINED_DEG`).
@@ -40,6 +43,8 @@ The forward model's angular responses are looked up in a 65536-row table
 (:data:`pilsencube.scene.RESPONSE_TABLE_SIZE`): with 2048 rows the readings moved in steps comparable to
 the noise, and most fits wandered through all their iterations.
 """
+import itertools
+
 import numpy as np
 from scipy.stats import chi2
 
@@ -78,7 +83,17 @@ CONTINUE_ITERATIONS = 24
 #: reports its bound (the linearised uncertainty means nothing there).
 UNDETERMINED_DEG = 90.0
 CORNERS = np.array([[x, y, z] for x in (1, -1) for y in (1, -1) for z in (1, -1)], dtype=float) / np.sqrt(3)
-
+#: The cube's 47 symmetries other than the identity (signed permutations of the body axes, reflections too).
+SYMMETRIES = np.array([np.diag(signs) @ np.eye(3)[list(order)] for order in itertools.permutations(range(3))
+                       for signs in itertools.product((1, -1), repeat=3)])[1:]
+SYMMETRIES.setflags(write=False)
+#: Mirrored starts: a fitted direction turned by each symmetry that moves it by less than this (deg).
+MIRROR_DEG = 30.0
+#: A mirrored start is fitted where its chi-square (noise only) is below this multiple of the first fit's
+#: (noise only) plus the test's limit: elsewhere the readings already tell the two apart.
+MIRROR_SCREEN = 3.0
+#: Another explanation is far from the fit (an ambiguity) beyond this many of the fit's 1-sigma.
+MIRROR_APART = 3.0
 
 def _sigma(readings, electronics, curves):
     if electronics is not None:
@@ -741,6 +756,9 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
             fit[name][bad] = value
         for name, value in zip(("cost", "limit", "sun_sigma", "earth_sigma"), best["rest"]):
             fit[name][bad] = value
+    # Mirrored explanations (the cube's symmetries near each fitted direction), where cheap and needed.
+    _mirror_ambiguity(fit, observed, sigma, whitening, photodiodes_dark, removed, free, outside, model, electronics,
+                      iterations, told, altitude_km)
     scene = Scene(sun=fit["sun"], nadir=fit["nadir"], altitude_km=altitude_km, albedo=fit["albedo"],
                   earth_temperature_K=fit["earth_temperature_K"])
     cost = fit["cost"]
@@ -762,6 +780,110 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
     faulty = removed.reshape(shape + (observed.shape[-1],)) if reject_faults else None
     return Estimate(**out, per_detector={"chi2": cost.reshape(shape), "chi2_limit": fit["limit"].reshape(shape)},
                     method="ml", faulty=faulty)
+
+
+def _mirror_ambiguity(fit, observed, sigma, whitening, dark, removed, free, outside, model, electronics, iterations,
+                      sensors, altitude_km):
+    """Other explanations of the readings near a mirror image of each fit; where one is as good, the 1-sigma
+    widens to cover it (in place, on ``fit``).
+
+    A forward model may be nearly symmetric under a symmetry of the cube (the thesis's tables, whose
+    faces see the Earth alike whichever side of a face plane it lies): the Earth (or the Sun) mirrored
+    across a face plane, or turned a quarter about an axis, explains the readings as well, and a fit
+    that started on one side stays there, confident. For each consistent fit each direction (the Sun
+    only where the photodiodes see it) is turned by the :data:`SYMMETRIES` that move it by less than
+    :data:`MIRROR_DEG`; such a start is fitted where its chi-square (noise only) is below
+    :data:`MIRROR_SCREEN` times the fit's plus the test's limit (on the physical model almost none is:
+    its readings tell a mirror image apart), with the fit's weights and unknowns. Where such a fit
+    passes the chi-square test and lies farther than :data:`MIRROR_APART` sigma from the first (the Sun
+    or the Earth), the readings do not decide between them: the better of the two is kept and each
+    direction's 1-sigma becomes sqrt(sigma^2 + d^2), d its angle to the farthest such explanation (deg).
+    Widened rather than NaN: the truth is one of the explanations, and the direction is still known to
+    within d, which a user (an attitude filter) can use. ``dark``: (n,) the photodiodes show no Sun (the
+    Sun held behind the Earth, only nadir mirrored); ``whitening(rows, left_out, at)``: the weights.
+    """
+    ok = fit["cost"] <= fit["limit"]
+    rows, starts = [], []
+    for body, sigma_key in (("nadir", "earth_sigma"), ("sun", "sun_sigma")):
+        where = np.flatnonzero(ok & np.isfinite(fit[sigma_key]) & ((body == "nadir") | ~dark))
+        v = fit[body][where]
+        turned = np.einsum("gij,nj->ngi", SYMMETRIES, v)  # (m, 47, 3)
+        near = np.sum(turned * v[:, None], axis=-1) > np.cos(np.radians(MIRROR_DEG))
+        scene_of, which = np.nonzero(near)
+        r = where[scene_of]
+        candidate = turned[scene_of, which]
+        if body == "nadir":
+            sun = np.where(dark[r, None], candidate, fit["sun"][r])
+            nadir = np.where(dark[r, None], candidate, _apart(candidate, sun, outside))
+        else:
+            nadir = fit["nadir"][r]
+            sun = _apart(candidate, nadir, outside)
+        rows.append(r)
+        starts.append((sun, nadir))
+    rows = np.concatenate(rows)
+    if rows.size == 0:
+        return
+    start = Scene._trusted(sun=np.concatenate([a for a, _ in starts]), nadir=np.concatenate([b for _, b in starts]),
+                           altitude_km=np.broadcast_to(np.asarray(altitude_km, dtype=float), fit["cost"].shape)[rows],
+                           albedo=fit["albedo"][rows], earth_temperature_K=fit["earth_temperature_K"][rows])
+    # The first fits' chi-square (noise only), each scene once, and the starts', in one forward-model call.
+    once = np.unique(rows)
+    first = Scene._trusted(**{name: fit[name][once] if name != "altitude_km" else
+                              np.broadcast_to(np.asarray(altitude_km, dtype=float), fit["cost"].shape)[once]
+                              for name in _FIELDS})
+    every = np.concatenate([rows, once])
+    values = likelihood.predicted_measured(Scene._trusted(**{name: np.concatenate([getattr(start, name),
+                                                                                  getattr(first, name)])
+                                                             for name in _FIELDS}), model, electronics, sensors=sensors)
+    screen = np.sum(((observed[every] - values) * np.where(removed[every], 0.0, 1.0 / sigma[every])) ** 2, axis=-1)
+    reference = np.zeros(fit["cost"].shape)
+    reference[once] = screen[rows.size:]
+    screen = screen[:rows.size]
+    needed = screen <= MIRROR_SCREEN * (reference[rows] + fit["limit"][rows])
+    rows, start = rows[needed], _rows(start, np.flatnonzero(needed))
+    if rows.size == 0:
+        return
+    fitted = {name: np.array(getattr(start, name), dtype=float) for name in _FIELDS}
+    cost, limit = np.full(rows.size, np.inf), np.zeros(rows.size)
+    for here, free_here in ((np.flatnonzero(dark[rows]), [p for p in free if p not in (0, 1, 4)]),
+                            (np.flatnonzero(~dark[rows]), free)):
+        if here.size == 0:
+            continue
+        begin = _rows(start, here)
+        scene, cost[here], limit[here], *_ = _group_fit(
+            begin, observed[rows[here]], whitening(rows[here], at=begin), model, electronics, free_here, iterations,
+            False, sensors=sensors, dropped=removed[rows[here]] if removed.any() else None)
+        for name in _FIELDS:
+            fitted[name][here] = getattr(scene, name)
+    angle = {body: np.degrees(np.arccos(np.clip(np.sum(fitted[body] * fit[body][rows], axis=-1), -1.0, 1.0)))
+             for body in ("sun", "nadir")}
+    angle["sun"] = np.where(dark[rows], 0.0, angle["sun"])
+    far = (cost <= limit) & ((angle["nadir"] > MIRROR_APART * fit["earth_sigma"][rows])
+                             | (angle["sun"] > MIRROR_APART * np.nan_to_num(fit["sun_sigma"][rows])))
+    if not far.any():
+        return
+    rows, cost = rows[far], cost[far]
+    fitted = {name: value[far] for name, value in fitted.items()}
+    angle = {body: value[far] for body, value in angle.items()}
+    # The better explanation kept (the lowest chi-square of each scene's), the other ones' distances from it.
+    best = np.full(fit["cost"].shape, np.inf)
+    np.minimum.at(best, rows, cost)
+    switch = (cost == best[rows]) & (cost < fit["cost"][rows])
+    old = {body: fit[body][rows].copy() for body in ("sun", "nadir")}
+    chosen = np.flatnonzero(switch)
+    chosen = chosen[np.unique(rows[chosen], return_index=True)[1]]
+    for name in ("sun", "nadir", "albedo", "earth_temperature_K"):
+        fit[name][rows[chosen]] = fitted[name][chosen]
+    fit["cost"][rows[chosen]] = cost[chosen]
+    for body, key in (("sun", "sun_sigma"), ("nadir", "earth_sigma")):
+        # Every explanation (the first fit's too) against the one kept.
+        spread = np.zeros(fit["cost"].shape)
+        for v in (fitted[body], old[body]):
+            d = np.degrees(np.arccos(np.clip(np.sum(v * fit[body][rows], axis=-1), -1.0, 1.0)))
+            np.maximum.at(spread, rows, d)
+        if body == "sun":
+            spread = np.where(dark, 0.0, spread)
+        fit[key] = np.where(spread > 0, np.hypot(fit[key], spread), fit[key])
 
 
 #: The most channels a scene's fit leaves out as faulty (``reject_faults``).

@@ -19,6 +19,11 @@ nominal hardware; "ml + tolerances" is told the tolerances too.
    channel) where the fault moves the reading by more than 10 sigma (sigma: the reading's rms under the
    consider covariance, noise and hardware); the Sun error there against the hybrid bound of the
    remaining channels (evaluate.crlb(without=...)).
+4. Calibrated and told its own uncertainties: another built cube calibrated on one orbit as in 2, then ML told
+   cal.sensors and cal.tolerances (the calibration's 1 sigma per channel) on N fresh readings of that cube: the
+   Sun and Earth errors in the calibrated frame (the truth turned by the exact common rotation,
+   calibration.common_rotation(exact=True)) against the true hardware's bound, the coverage of the reported
+   1 sigma, and the errors in the structure's frame, which the common rotation (unseen) dominates.
 
 Run: .venv/bin/python benchmarks/real_cube.py [N] [NF] [STEP_S]   (defaults 1000, 300, 1.0; prints tables, then
 JSON). Targets are reported, not asserted.
@@ -243,12 +248,67 @@ def faults(nf, electronics, seed):
     return out
 
 
+def told_its_own(n, electronics, seed, step_s):
+    rng = np.random.default_rng(seed)
+    cube = NOMINAL.perturbed(TOLERANCES, rng)
+    samples = calibration.tumbling_orbit(step_s=step_s)
+    readings = pc.simulate(samples, noise=electronics, rng=rng, sensors=cube)
+    cal = calibration.calibrate(readings, electronics=electronics, tolerances=TOLERANCES,
+                                altitude_km=samples.altitude_km)
+    own = cal.tolerances
+    turn = calibration.common_rotation(cal.sensors, cube, exact=True)  # the structure's frame -> the calibrated
+    truth = calibration.rotated(cube, turn)
+    z = np.r_[(cal.sensors.scale - cube.scale)[:12] / own.gain,
+              (cal.sensors.offset - cube.offset)[12:] / own.tps_offset_V,
+              np.degrees(np.arccos(np.clip(np.sum(cal.sensors.normals * truth.normals, axis=-1), -1, 1)))
+              / (np.sqrt(2.0) * own.channel_alignment_deg)]
+    test = evaluate.uniform_scenes(n, np.random.default_rng(seed + 2))
+    lit, every = ~test.eclipsed, np.ones(n, dtype=bool)
+    read = pc.simulate(test, noise=electronics, rng=np.random.default_rng(seed + 3), sensors=cube)
+    true_bound = evaluate.crlb(test, electronics=electronics, sensors=cube)
+    own_bound = evaluate.crlb(test, electronics=electronics, sensors=cal.sensors, tolerances=own)
+    begin = time.perf_counter()
+    est = pc.estimate(read, method="ml", electronics=electronics, **FIT, sensors=cal.sensors, tolerances=own)
+    seconds = time.perf_counter() - begin
+    plain = pc.estimate(read, method="ml", electronics=electronics, **FIT, sensors=cal.sensors)
+    out = {"samples": int(samples.shape[0]), "common_rotation_deg": float(np.degrees(np.linalg.norm(turn))),
+           "z_rms": float(np.sqrt(np.mean(z**2))), "z_max": float(np.max(np.abs(z))),
+           "gain_sigma_median": float(np.median(own.gain)),
+           "normal_sigma_median_deg": float(np.median(np.sqrt(2.0) * own.channel_alignment_deg[:12])),
+           "true_bound_sun_median": float(np.nanmedian(true_bound.sun_deg[lit])),
+           "true_bound_earth_median": float(np.nanmedian(true_bound.earth_deg)),
+           "own_hybrid_sun_median": float(np.nanmedian(own_bound.sun_deg[lit])),
+           "own_hybrid_earth_median": float(np.nanmedian(own_bound.earth_deg)), "seconds": seconds,
+           "faulty_scenes": float(np.mean(est.faulty.any(axis=-1)))}
+    print(f"\n4. Calibrated ({samples.shape[0]} samples) and told its own uncertainties (cal.tolerances), {n} scenes")
+    print(f"   the calibration's errors over its 1 sigma: rms {out['z_rms']:.2f}, max {out['z_max']:.2f} (gains, TPS "
+          f"offsets, normals); median 1 sigma: gain {100 * out['gain_sigma_median']:.4f} %, photodiode normal "
+          f"{out['normal_sigma_median_deg']:.4f} deg; common rotation (unseen) {out['common_rotation_deg']:.3f} deg")
+    print(f"   true hardware's bound: Sun {out['true_bound_sun_median']:.4f}, Earth "
+          f"{out['true_bound_earth_median']:.4f} deg; hybrid bound of cal.sensors + cal.tolerances: Sun "
+          f"{out['own_hybrid_sun_median']:.4f}, Earth "
+          f"{out['own_hybrid_earth_median']:.4f} deg; {seconds:.1f} s, {out['faulty_scenes']:.1%} scenes with a "
+          f"channel left out")
+    print(f"{'':28s} {'Sun med':>8s} {'p95':>8s} {'undet':>6s}   {'Earth med':>8s} {'p95':>8s} {'undet':>6s}")
+    frame = Rotation.from_rotvec(turn)
+    for name, e, f in (("told its own sigmas", est, frame), ("told the sensors only", plain, frame),
+                       ("its own, structure frame", est, None)):
+        sun_err, earth_err = errors(e, test, f)
+        s, ea = stats(sun_err, lit, e.sun_sigma_deg), stats(earth_err, every, e.earth_sigma_deg)
+        s["ratio_to_true_bound"] = s["median"] / out["true_bound_sun_median"]
+        ea["ratio_to_true_bound"] = ea["median"] / out["true_bound_earth_median"]
+        out[name] = {"sun": s, "earth": ea}
+        line(name, s, ea)
+    return out
+
+
 def main(n=1000, nf=300, step_s=1.0, seed=20):
     electronics = electronics_for(pc.simulate(evaluate.uniform_scenes(4000, np.random.default_rng(seed))))
     result = {"n": n, "nf": nf, "step_s": step_s}
     result["uncalibrated"] = uncalibrated(n, electronics, seed)
     result["calibrated"] = calibrated(n, electronics, seed + 10, step_s)
     result["faults"] = faults(nf, electronics, seed + 20)
+    result["told_its_own"] = told_its_own(n, electronics, seed + 30, step_s)
     json.dump(result, sys.stdout, indent=1, default=float)
     print()
 

@@ -216,11 +216,6 @@ class Tolerances:
         return hash(tuple((np.shape(getattr(self, n)), np.asarray(getattr(self, n)).tobytes())
                           for n in TOLERANCE_CHANNELS))
 
-    @property
-    def is_zero(self):
-        """True when every rms is 0 (no hardware error at all)."""
-        return not any(np.any(getattr(self, n)) for n in TOLERANCE_CHANNELS)
-
     def for_channels(self, sensors):
         """The rms of each error, channel by channel, for the sensor head ``sensors``.
 

@@ -322,3 +322,76 @@ def test_split_rule_turns_with_the_cube(rng):
     faces = [int(np.argmax(FACE_NORMALS @ (turn @ n))) for n in FACE_NORMALS]  # face i goes to face faces[i]
     turned = earth.cap_integrals(sun @ turn.T, nadir @ turn.T, np.full(31, 600.0), table, rule="split")
     np.testing.assert_allclose(turned[..., faces], base, rtol=1e-5, atol=1e-9)
+
+
+def test_rings_rule_is_accurate_to_the_noise(cap_reference):
+    # Issue 21 item 1 with nodes per face (a cosine receiver): measured 0.0005 % median and 0.057 % worst lit face
+    # (>= 1 W/m^2) of the 54 scenes, never 0 where lit ground is seen; the tolerances are what it reaches.
+    sun, nadir, altitude, irradiance = cap_reference
+    table = earth.response_table([lambda c: c], size=65536)
+    kernels = earth.cap_integrals(sun, nadir, altitude, table, rule="rings")
+    error, model = _relative_errors(kernels[0, 0], irradiance)
+    assert error.size >= 80
+    assert np.median(error) < 2e-5 and error.max() < 1e-3, (np.median(error), error.max())
+    assert np.all(model[irradiance > 1e-6] > 0)
+    # The Earth's disk per face against the closed-form view factor (measured: 0.057 % worst).
+    incidence = np.degrees(np.arccos(np.clip(nadir @ FACE_NORMALS.T, -1, 1)))
+    view = np.pi * earth.plate_sphere_view_factor(incidence, altitude[:, None])
+    seen = view > 1e-3
+    assert np.max(np.abs(kernels[0, 1] - view)[seen] / view[seen]) < 1e-3
+    assert np.all(kernels[0, 1][view == 0.0] == 0.0)
+    np.testing.assert_allclose(earth.albedo_irradiance_W_m2(sun, nadir, altitude, rule="rings"),
+                               1361.0 * 0.30 / np.pi * kernels[0, 0], rtol=1e-12)
+
+
+def test_rings_rule_with_the_photodiodes_responses(rng):
+    # cos^n responses vanish as a power at the face's horizon: measured against a fine split rule (8 x 8 nodes,
+    # itself within 1e-4 % of 12 x 12) 0.03 % median and 0.8 % worst kernel per face, 0.003 % and 0.13 % with
+    # (4, 8, 4, 8) nodes; the tolerances are what it reaches, on 120 random scenes.
+    sun, nadir = random_unit_vectors(rng, 120), random_unit_vectors(rng, 120)
+    altitude = rng.uniform(400.0, 800.0, 120)
+    table = earth.response_table([det.EPD365.angular_response, det.BPW21.angular_response], size=65536)
+    fine = earth.cap_integrals(sun, nadir, altitude, table, nodes=(8, 8), rule="split")
+    for nodes, median, worst in ((None, 1e-3, 1e-2), ((4, 8, 4, 8), 1e-4, 3e-3)):
+        rings = earth.cap_integrals(sun, nadir, altitude, table, nodes=nodes, rule="rings")
+        seen = fine > 1e-3 * np.pi
+        error = np.abs(rings - fine)[seen] / fine[seen]
+        assert np.median(error) < median and error.max() < worst, (nodes, np.median(error), error.max())
+        assert np.all(rings[fine > 1e-9] > 0)
+
+
+def test_rings_rule_shapes_symmetry_and_errors(rng):
+    sun = np.r_[random_unit_vectors(rng, 11), [[0.0, 0.0, 1.0]]]  # the last: the Sun at the zenith
+    nadir = np.r_[random_unit_vectors(rng, 11), [[0.0, 0.0, -1.0]]]
+    table = earth.response_table([lambda c: c, det.BPW21.angular_response])
+    kernels = earth.cap_integrals(sun.reshape(3, 4, 3), nadir.reshape(3, 4, 3), 600.0, table, rule="rings")
+    assert kernels.shape == (2, 2, 3, 4, 6) and np.all(np.isfinite(kernels))
+    one = earth.cap_integrals(sun[5], nadir[5], 600.0, table, rule="rings")
+    np.testing.assert_allclose(one, kernels[:, :, 1, 1], rtol=1e-6)
+    # A rotation of the cube onto itself permutes the faces' kernels.
+    turn = np.array([[0.0, -1.0, 0.0], [0.0, 0.0, 1.0], [-1.0, 0.0, 0.0]])
+    faces = [int(np.argmax(FACE_NORMALS @ (turn @ n))) for n in FACE_NORMALS]
+    base = earth.cap_integrals(sun, nadir, np.full(12, 600.0), table, rule="rings")
+    turned = earth.cap_integrals(sun @ turn.T, nadir @ turn.T, np.full(12, 600.0), table, rule="rings")
+    np.testing.assert_allclose(turned[..., faces], base, rtol=1e-5, atol=1e-9)
+    empty = earth.cap_integrals(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0) + 600.0, table, rule="rings")
+    assert empty.shape == (2, 2, 0, 6)
+    with pytest.raises(ValueError, match="per face"):
+        earth.cap_quadrature(sun, nadir, 600.0, rule="rings")
+
+
+def test_tabulated_rings_are_the_rings_rule_on_the_grid(rng):
+    # A coarse grid (quick to build): the table's values at grid points are cap_integrals(..., rule="rings").
+    from pilsencube.web.data import face_geometry
+
+    table = earth.response_table([lambda c: c, det.BPW21.angular_response], size=65536)
+    cap_table = earth.tabulate_cap_integrals(700.0, table, steps_deg=(5.0, 5.0, 15.0, 5.0), rule="rings")
+    n = 60
+    face = rng.choice(cap_table.face_deg, n)
+    sun_angle, azimuth = rng.choice(cap_table.sun_deg, n), rng.choice(cap_table.azimuth_deg, n)
+    sun, nadir = face_geometry(face, sun_angle, azimuth)
+    exact = earth.cap_integrals(sun, nadir, np.full(n, 700.0), table, rule="rings")[:, :, :, 0]
+    tabulated = earth.interpolate_cap_integrals(cap_table, sun, nadir)[:, :, :, 0]
+    np.testing.assert_allclose(tabulated, exact, rtol=1e-5, atol=1e-6 * exact.max())
+    with pytest.raises(ValueError, match="rule"):
+        earth.tabulate_cap_integrals(700.0, table, rule="split")

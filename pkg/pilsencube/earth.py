@@ -363,6 +363,8 @@ def cap_quadrature(sun, nadir, altitude_km, n_radial=None, n_azimuth=None, rule=
         n_radial, n_azimuth = (SPLIT_CAP_NODES[0] if n_radial is None else n_radial,
                                SPLIT_CAP_NODES[1] if n_azimuth is None else n_azimuth)
         return _split_cap_quadrature(sun, nadir, altitude_km, n_radial, n_azimuth, lit_only, planes)
+    if rule == "rings":
+        raise ValueError("rule='rings' places nodes per face, not on the cap: use cap_integrals(..., rule='rings')")
     if rule != "azimuthal":
         raise ValueError(f"rule must be 'azimuthal' or 'split', got {rule!r}")
     if lit_only:
@@ -571,6 +573,173 @@ def face_kernels(cap, table, radiance_weights):
     return np.moveaxis(sums, [-1, -3], [0, 1])
 
 
+#: Nodes of ``rule="rings"`` (:func:`cap_integrals`): Gauss-Legendre nodes on each piece of the radius (3 pieces
+#: for the albedo, 2 for the Earth's disk), nodes on a ring's lit arc seen by the face (5 where it is one arc,
+#: 3 + 3 where it is two) and nodes on the face's arc of the disk: per face 12 rings x 6 + 8 rings x 4 = 104.
+RING_CAP_NODES = (4, 5, 3, 4)
+
+_GATHER_TABLES = {}
+
+
+def _gather_table(table):
+    """``table`` (K + 1, D) with its rows padded to 1, 2 or 4 float32 and viewed as one item each: a row
+    gathered as one 4-, 8- or 16-byte item (several times faster than ``np.take(table, ..., axis=0)``)."""
+    hit = _GATHER_TABLES.get(id(table))
+    if hit is not None and hit[0] is table:
+        return hit[1], hit[2]
+    width = {1: 1, 2: 2, 3: 4, 4: 4}.get(table.shape[1])
+    if width is None:
+        return None, table.shape[1]
+    padded = np.zeros((table.shape[0], width), np.float32)
+    padded[:, :table.shape[1]] = table
+    items = padded.view({1: np.float32, 2: np.float64, 4: np.complex128}[width]).reshape(-1)
+    if len(_GATHER_TABLES) >= 8:
+        _GATHER_TABLES.clear()
+    _GATHER_TABLES[id(table)] = (table, items, width)
+    return items, width
+
+
+def _half_width(p, q):
+    """Half-width of the arc of x on which p + q cos(x) > 0 (q >= 0): 0, arccos(-p / q) or pi, rad."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(q > 1e-12, np.arccos(np.clip(-p / q, -1.0, 1.0)), np.where(p > 0, np.pi, 0.0))
+
+
+def _rings(lo, cuts, rho, n):
+    """Rings between ``lo`` and the limb ``rho`` (M,), cut at ``cuts`` (missing ones: fixed fractions of it):
+    Gauss-Legendre nodes in s = sqrt(rho - eta) on each piece. eta, sin(eta) and each ring's solid angle per
+    radian of azimuth, sin(eta) d eta = 2 s sin(eta) ds, all (K, M)."""
+    lo = np.minimum(lo, rho)
+    cut = np.sort(np.stack([np.where((c > lo) & (c < rho), c, 4.0) for c in cuts]), axis=0)
+    fraction = (np.arange(1, len(cuts) + 1) / (len(cuts) + 1))[:, None]
+    cut = np.sort(np.where(cut < 4.0, cut, lo + (rho - lo) * fraction), axis=0)
+    edges = np.concatenate([lo[None], cut, np.broadcast_to(rho, lo.shape)[None]])
+    s_edges = np.sqrt(np.clip(rho - edges, 0.0, None))
+    x, w = _gauss_legendre(n)
+    top, width = s_edges[:-1, None], np.diff(s_edges, axis=0)[:, None]  # (pieces, 1, M); width <= 0
+    rings = (edges.shape[0] - 1) * n
+    s = (top + width * ((x + 1) / 2)[:, None]).reshape(rings, lo.size)
+    eta = rho - s * s
+    sin_eta = np.sin(eta)
+    return eta, sin_eta, (-width * w[:, None]).reshape(rings, lo.size) * s * sin_eta
+
+
+def _arc_slots(n_one, n_two):
+    """Node slots of one ring: ``n_one`` Gauss-Legendre nodes on a single arc, or ``n_two`` on each of two.
+    Per layout, rows (arc index, position in the arc in [0, 1], weight) of the max(n_one, 2 n_two) slots."""
+    slots = max(n_one, 2 * n_two)
+    one, two = np.zeros((3, slots)), np.zeros((3, slots))
+    x, w = _gauss_legendre(n_one)
+    one[1, :n_one], one[2, :n_one] = (x + 1) / 2, w / 2
+    x, w = _gauss_legendre(n_two)
+    two[0, n_two:2 * n_two] = 1.0
+    two[1, :2 * n_two], two[2, :2 * n_two] = np.tile((x + 1) / 2, 2), np.tile(w / 2, 2)
+    return one, two
+
+
+def _arc_sums(table, psi, weights, a, b, light=None):
+    """sum over the nodes psi (S, K, M) (the face's frame) of weights g(a + b cos psi), times
+    max(c + e cos(psi + delta), 0) with ``light`` = (c, e, delta): (M, D). float32, in place."""
+    size = table.shape[0] - 1
+    if light is not None:
+        c, e, delta = light
+        cos_sz = psi + delta
+        np.cos(cos_sz, out=cos_sz)
+        cos_sz *= e
+        cos_sz += c
+        np.maximum(cos_sz, 0.0, out=cos_sz)
+        weights *= cos_sz
+    index = np.cos(psi, out=psi)
+    index *= b * size
+    index += a * size + 0.5
+    np.maximum(index, 0.0, out=index)
+    m = index.shape[-1]
+    nodes = index.size // max(m, 1)
+    index = np.ascontiguousarray(index.astype(np.int32).reshape(nodes, m).T)  # (M, nodes)
+    items, width = _gather_table(table)
+    if items is None:
+        response = np.take(table, index, axis=0)
+    else:
+        response = np.take(items, index).view(np.float32).reshape(index.shape + (width,))
+    weights = np.ascontiguousarray(weights.reshape(nodes, m).T)[:, None, :]
+    return (weights @ response)[:, 0, :table.shape[1]]
+
+
+def _ring_integrals(sun, nadir, altitude_km, table, nodes, normals=FACE_NORMALS):
+    """:func:`cap_integrals`' ``rule="rings"`` for plates of ``normals`` (F, 3): (D, 2, ..., F), sr."""
+    n_radial, n_one, n_two, n_view = nodes
+    sun, nadir = np.broadcast_arrays(np.asarray(sun, float), np.asarray(nadir, float))
+    altitude_km = np.asarray(altitude_km, dtype=float)
+    shape = np.broadcast_shapes(sun.shape[:-1], altitude_km.shape)
+    n, f = int(np.prod(shape)), normals.shape[0]
+    sun = np.broadcast_to(sun, shape + (3,)).reshape(n, 3)
+    nadir = np.broadcast_to(nadir, shape + (3,)).reshape(n, 3)
+    # Every quantity per face of every scene, (M,) with M = n * 6 (faces fastest).
+    h = np.repeat((EARTH_RADIUS_M + _altitude_m(np.broadcast_to(altitude_km, shape).reshape(n))) / EARTH_RADIUS_M, f)
+    rho, gamma_max = np.arcsin(1.0 / h), np.arccos(1.0 / h)  # the limb: its angle from nadir, its central angle
+    x_axis = _sun_azimuth_axis(sun, nadir)
+    nx = (x_axis @ normals.T).ravel()
+    ny = (np.cross(-nadir, x_axis) @ normals.T).ravel()
+    nz = (nadir @ normals.T).ravel()
+    nh = np.hypot(nx, ny)
+    theta, delta = np.arctan2(nh, nz), np.arctan2(ny, nx)  # the normal's angle from nadir, its azimuth
+    cz = np.repeat(-np.sum(sun * nadir, axis=-1), f)  # the Sun's zenith cosine at the sub-cube point
+    sz = np.repeat(np.sum(sun * x_axis, axis=-1), f)
+    zeta = np.arctan2(sz, cz)
+    half_pi = np.pi / 2
+    # The rings where the face's horizon or the terminator is tangent to a ring: kinks of the radial integrand.
+    face_lo, face_cut = np.clip(theta - half_pi, 0.0, None), half_pi - theta
+    lit_start, lit_end = zeta - half_pi, half_pi - zeta  # central angles where rings start to be lit / fully lit
+    lit_lo = np.where(lit_start >= gamma_max, rho,
+                      np.arctan2(np.sin(np.clip(lit_start, 0.0, None)), h - np.cos(np.clip(lit_start, 0.0, None))))
+    lit_end = np.clip(lit_end, 0.0, gamma_max)
+    lit_cut = np.where(zeta < half_pi, np.arctan2(np.sin(lit_end), h - np.cos(lit_end)), -1.0)
+    f32 = np.float32
+    # The albedo: on each ring, the face's arc (centre delta, half-width alpha; n.d = a + b cos(psi - delta))
+    # intersected with the lit arc (centre 0, half-width beta; cos sz = c + e cos psi): one arc or two.
+    eta, sin_eta, ring_w = _rings(np.maximum(face_lo, lit_lo), [face_cut, lit_cut], rho, n_radial)
+    a, b = nz * np.cos(eta), nh * sin_eta
+    alpha = _half_width(a, b)
+    gamma = np.arcsin(np.minimum(h * sin_eta, 1.0)) - eta  # the ground point's central angle
+    c, e = cz * np.cos(gamma), sz * np.sin(gamma)
+    beta = _half_width(c, e)
+    d = np.broadcast_to(delta, eta.shape)
+    face_full, lit_full = alpha >= np.pi, beta >= np.pi
+    both = face_full & lit_full
+    wrap = np.where(d > 0, -2 * np.pi, 2 * np.pi)  # the face's arc one turn over: the second piece
+    lo0 = np.where(face_full, -beta, np.where(lit_full, d - alpha, np.maximum(-beta, d - alpha)))
+    hi0 = np.where(face_full, beta, np.where(lit_full, d + alpha, np.minimum(beta, d + alpha)))
+    lo1 = np.maximum(-beta, d + wrap - alpha)
+    hi1 = np.where(face_full | lit_full, lo1, np.minimum(beta, d + wrap + alpha))
+    lo0, hi0 = np.where(both, -np.pi, lo0), np.where(both, 0.0, hi0)  # a whole ring: two half rings
+    lo1, hi1 = np.where(both, 0.0, lo1), np.where(both, np.pi, hi1)
+    width0, width1 = np.maximum(hi0 - lo0, 0.0), np.maximum(hi1 - lo1, 0.0)
+    two = width1 > 0.0
+    one_arc, two_arcs = (s[:, :, None, None] for s in _arc_slots(n_one, n_two))
+    second = np.where(two, two_arcs[0], one_arc[0]) > 0
+    width = np.where(second, width1, width0).astype(f32)  # (S, K, M)
+    psi = np.where(second, lo1 - d, lo0 - d).astype(f32)
+    psi += width * np.where(two, two_arcs[1], one_arc[1]).astype(f32)
+    weights = width * np.where(two, two_arcs[2], one_arc[2]).astype(f32)
+    weights *= ring_w.astype(f32)
+    albedo = _arc_sums(table, psi, weights, a.astype(f32), b.astype(f32),
+                       (c.astype(f32), e.astype(f32), d.astype(f32)))
+    # The Earth's disk: the face's arc alone, symmetric about psi - delta = 0.
+    eta, sin_eta, ring_w = _rings(face_lo, [face_cut], rho, n_radial)
+    a, b = nz * np.cos(eta), nh * sin_eta
+    alpha = _half_width(a, b)
+    width = 2 * alpha.astype(f32)
+    x, w = _gauss_legendre(n_view)
+    whole = alpha >= np.pi  # a whole ring: midpoints, exact for its low harmonics
+    psi = width * np.where(whole, (np.arange(n_view)[:, None, None] + 0.5) / n_view - 0.5,
+                           (x / 2)[:, None, None]).astype(f32)
+    weights = width * np.where(whole, 1.0 / n_view, (w / 2)[:, None, None]).astype(f32)
+    weights *= ring_w.astype(f32)
+    view = _arc_sums(table, psi, weights, a.astype(f32), b.astype(f32))
+    kernels = np.stack([albedo, view]).astype(float).reshape((2,) + shape + (f, table.shape[1]))
+    return np.moveaxis(kernels, -1, 0)
+
+
 def cap_integrals(sun, nadir, altitude_km, table, nodes=None, rule="azimuthal"):
     """The visible cap integrated against each face's angular responses: the Earth's two sources.
 
@@ -583,6 +752,22 @@ def cap_integrals(sun, nadir, altitude_km, table, nodes=None, rule="azimuthal"):
     ``rule="split"`` (:data:`SPLIT_CAP_NODES`) is within 0.01 % (median) and 0.4 % (worst face) of it and
     never 0 where lit ground is seen, at several times the cost (``benchmarks/cap_integral.py``).
 
+    ``rule="rings"`` (:data:`RING_CAP_NODES`) gives every face nodes of its own: on each ring of the cap (a
+    fixed angle eta from nadir) the face's cosine n . d and the Sun's zenith cosine at the ground are both
+    a + b cos(psi - psi0) in the ring's azimuth psi, so the arc the face sees, the lit arc and their
+    intersection (one arc or two) are closed forms, and the nodes sit on it (Gauss-Legendre; a whole ring:
+    two halves), where the integrand is smooth; the radius is cut where the face's horizon or the
+    terminator is tangent to a ring and each piece gets Gauss nodes in sqrt(rho - eta). The rings start
+    where the face and the lit ground start: no node is spent on unlit or hidden ground, and a lit sliver
+    always gets its own. For a cosine receiver against the reference: 0.0005 % (median) and 0.06 % (worst
+    lit face), never 0 on lit ground; the Earth's disk (index 1) within 0.06 % of
+    :func:`plate_sphere_view_factor` per face. Other responses are less smooth on an arc: the photodiodes'
+    cos^n (n 1.2-1.6) vanish as a power n at the face's horizon (0.03 % median, 0.8 % worst face against a
+    fine split rule; 0.003 % and 0.13 % with ``nodes=(4, 8, 4, 8)``), and the thermopile's narrow response
+    (50 % at 40 deg) needs many more nodes across a wide arc than these (several per cent): a rule for
+    cosine-like responses. It costs several times the azimuthal rule in numpy
+    (``benchmarks/cap_integral.py``), which is why :func:`pilsencube.simulate` does not use it.
+
     Parameters
     ----------
     sun, nadir : ndarray, shape (..., 3)
@@ -591,12 +776,13 @@ def cap_integrals(sun, nadir, altitude_km, table, nodes=None, rule="azimuthal"):
         Altitude, km.
     table : ndarray, shape (K + 1, D)
         Angular responses from :func:`response_table`.
-    nodes : (int, int), optional
+    nodes : tuple of int, optional
         Nodes of the rule (:func:`cap_quadrature`'s ``n_radial``, ``n_azimuth``). Azimuthal: in cos(eta)
         and in azimuth, default :data:`CAP_NODES`; fewer are faster and coarser: (3, 8) costs about a third
-        of the default and stays within ~0.4 % (median) of the brightest face.
-    rule : {"azimuthal", "split"}
-        :func:`cap_quadrature`'s rule.
+        of the default and stays within ~0.4 % (median) of the brightest face. Rings: four numbers,
+        default :data:`RING_CAP_NODES`.
+    rule : {"azimuthal", "split", "rings"}
+        :func:`cap_quadrature`'s rule, or ``"rings"``, nodes per face (above).
 
     Returns
     -------
@@ -625,6 +811,8 @@ def cap_integrals(sun, nadir, altitude_km, table, nodes=None, rule="azimuthal"):
     >>> kernels.shape, [round(float(k), 3) for k in kernels[0, :, 5]]  # sr
     ((1, 2, 6), [2.083, 2.624])
     """
+    if rule == "rings":
+        return _ring_integrals(sun, nadir, altitude_km, table, RING_CAP_NODES if nodes is None else tuple(nodes))
     cap = cap_quadrature(sun, nadir, altitude_km, *((None, None) if nodes is None else nodes), rule=rule)
     return face_kernels(cap, table, [np.clip(cap.cos_solar_zenith, 0.0, None), np.ones_like(cap.weights_sr)])
 
@@ -684,7 +872,8 @@ def _grid(start, stop, step):
     return np.linspace(start, stop, int(np.ceil((stop - start) / step - 1e-9)) + 1)
 
 
-def tabulate_cap_integrals(altitude_km, table, nodes=CAP_NODES, steps_deg=CAP_TABLE_STEPS_DEG, earth_view=True):
+def tabulate_cap_integrals(altitude_km, table, nodes=None, steps_deg=CAP_TABLE_STEPS_DEG, earth_view=True,
+                           rule="azimuthal"):
     """Tabulate :func:`cap_integrals` at one altitude for :func:`interpolate_cap_integrals`.
 
     The kernels of a face depend on three angles only (see :class:`CapIntegralTable`), and with one
@@ -698,12 +887,16 @@ def tabulate_cap_integrals(altitude_km, table, nodes=CAP_NODES, steps_deg=CAP_TA
         Altitude, km.
     table : ndarray, shape (K + 1, D)
         Angular responses (:func:`response_table`).
-    nodes : (int, int)
-        The quadrature tabulated (:data:`CAP_NODES`).
+    nodes : tuple of int, optional
+        The quadrature tabulated (default :data:`CAP_NODES`, :data:`RING_CAP_NODES` for ``rule="rings"``).
     steps_deg : (float, float, float, float)
         Grid steps (:data:`CAP_TABLE_STEPS_DEG`).
     earth_view : bool
         Tabulate the Earth's disk too (``False``: the albedo alone, for :func:`interpolate_albedo_kernel`).
+    rule : {"azimuthal", "rings"}
+        The integral tabulated (:func:`cap_integrals`): ``"rings"`` puts its values on the grid (one
+        :func:`cap_integrals` call per Sun angle over all grid normals: a few seconds), so only the linear
+        interpolation's error remains (``benchmarks/cap_integral.py``).
 
     Returns
     -------
@@ -734,7 +927,12 @@ def tabulate_cap_integrals(altitude_km, table, nodes=CAP_NODES, steps_deg=CAP_TA
     # Nadir +Z and the Sun in the x-z plane: the cap's frame is (x, -y, z) for every Sun angle.
     s = np.radians(sun_deg)
     sun = np.stack([np.sin(s), np.zeros_like(s), np.cos(s)], axis=-1)
-    cap = cap_quadrature(sun, np.array([0.0, 0.0, 1.0]), np.full(s.shape, altitude_km), *nodes)
+    if rule == "rings":
+        return _tabulated_rings(altitude_km, table, RING_CAP_NODES if nodes is None else tuple(nodes), sun,
+                                (sun_deg, face_deg, azimuth_deg, view_azimuth_deg), earth_view)
+    if rule != "azimuthal":
+        raise ValueError(f"rule must be 'azimuthal' or 'rings', got {rule!r}")
+    cap = cap_quadrature(sun, np.array([0.0, 0.0, 1.0]), np.full(s.shape, altitude_km), *(nodes or CAP_NODES))
     weights = cap.weights_sr[0]
 
     def responses(azimuths):  # every node against every grid normal: (M, faces * azimuths * D)
@@ -751,6 +949,27 @@ def tabulate_cap_integrals(altitude_km, table, nodes=CAP_NODES, steps_deg=CAP_TA
     view = (weights @ responses(view_azimuth_deg)).reshape(face_deg.shape + view_azimuth_deg.shape + table.shape[1:])
     return CapIntegralTable(altitude_km, sun_deg, face_deg, azimuth_deg, view_azimuth_deg, albedo,
                             np.ascontiguousarray(np.moveaxis(view, -1, 0), dtype=np.float32))
+
+
+def _tabulated_rings(altitude_km, table, nodes, sun, grid, earth_view):
+    """:func:`tabulate_cap_integrals` of ``rule="rings"``: every grid normal a plate of :func:`_ring_integrals`."""
+    sun_deg, face_deg, azimuth_deg, view_azimuth_deg = grid
+    nadir = np.array([0.0, 0.0, 1.0])
+
+    def normals(azimuths):  # the cap's frame (x, -y, z) in the body frame of nadir +Z
+        f, a = np.meshgrid(np.radians(face_deg), np.radians(azimuths), indexing="ij")
+        return np.stack([np.sin(f) * np.cos(a), -np.sin(f) * np.sin(a), np.cos(f)], axis=-1).reshape(-1, 3)
+
+    plates = normals(azimuth_deg)
+    albedo = np.stack([_ring_integrals(one, nadir, altitude_km, table, nodes, plates)[:, 0] for one in sun], axis=1)
+    albedo = albedo.reshape((table.shape[1],) + sun_deg.shape + face_deg.shape + azimuth_deg.shape)
+    albedo = np.ascontiguousarray(albedo, dtype=np.float32)
+    if not earth_view:
+        return CapIntegralTable(altitude_km, sun_deg, face_deg, azimuth_deg, None, albedo, None)
+    view = _ring_integrals(sun[0], nadir, altitude_km, table, nodes, normals(view_azimuth_deg))[:, 1]
+    view = np.ascontiguousarray(view.reshape((table.shape[1],) + face_deg.shape + view_azimuth_deg.shape),
+                                dtype=np.float32)
+    return CapIntegralTable(altitude_km, sun_deg, face_deg, azimuth_deg, view_azimuth_deg, albedo, view)
 
 
 def _cells(values, grid):
@@ -972,9 +1191,10 @@ def albedo_irradiance_W_m2(sun, nadir, altitude_km, albedo=0.30, model="physical
         The physical integral is :func:`cap_integrals`, the one :func:`pilsencube.simulate` uses.
     solar_constant_W_m2 : float, optional
         Solar irradiance at the Earth, W/m^2. Defaults to :data:`pilsencube.constants.SOLAR_CONSTANT_W_M2`.
-    rule : {"azimuthal", "split"}
-        The physical model's quadrature (:func:`cap_quadrature`): ``"azimuthal"``, the forward model's
-        (:func:`pilsencube.simulate`), or ``"split"``, within 0.01 % (median) of the exact integral.
+    rule : {"azimuthal", "split", "rings"}
+        The physical model's quadrature (:func:`cap_integrals`): ``"azimuthal"``, the forward model's
+        (:func:`pilsencube.simulate`), ``"split"``, within 0.01 % (median) of the exact integral, or
+        ``"rings"``, within 0.001 % (median) and 0.1 % (worst face).
 
     Returns
     -------
@@ -1004,6 +1224,8 @@ def albedo_irradiance_W_m2(sun, nadir, altitude_km, albedo=0.30, model="physical
     341.0
     >>> # The split rule: the side faces 0.7 % lower (the azimuthal rule's error across their horizons).
     >>> np.round(pc.earth.albedo_irradiance_W_m2(sun, nadir, 600.0, rule="split"), 1).tolist()
+    [80.3, 86.9, 80.3, 73.6, 0.0, 270.8]
+    >>> np.round(pc.earth.albedo_irradiance_W_m2(sun, nadir, 600.0, rule="rings"), 1).tolist()
     [80.3, 86.9, 80.3, 73.6, 0.0, 270.8]
     """
     s0 = SOLAR_CONSTANT_W_M2 if solar_constant_W_m2 is None else solar_constant_W_m2

@@ -152,11 +152,14 @@ def test_rigid_body_motion_refuses_motions_beyond_its_cost_bound(omega, duration
 
 
 def test_rigid_body_motion_bound_counts_the_inertia_ratio():
-    # |w| grows up to |w0| I_max / I_min when the body rate moves to the axis of least inertia.
-    t = orbit.time_range(EPOCH, 3600.0, 60.0)
-    orbit.rigid_body_motion(t, [2.0, 0.0, 0.0])
+    # |w| grows up to |w0| I_max / I_min when the body rate moves to the axis of least inertia. 2.5 rad/s
+    # for 100 s: 250 rad on the uniform cube, under MAX_ROTATION_RAD (2e4; integrated, so kept short), but
+    # up to 100 times that with an inertia ratio of 100, over it.
+    t = orbit.time_range(EPOCH, 100.0, 10.0)
+    assert 100 * 2.5 * 100.0 > orbit.MAX_ROTATION_RAD >= 2.5 * 100.0
+    orbit.rigid_body_motion(t, [2.5, 0.0, 0.0])
     with pytest.raises(ValueError, match="MAX_ROTATION_RAD"):
-        orbit.rigid_body_motion(t, [2.0, 0.0, 0.0], inertia_kg_m2=[1e-3, 2e-3, 1e-2])
+        orbit.rigid_body_motion(t, [2.5, 0.0, 0.0], inertia_kg_m2=[1e-4, 2e-3, 1e-2])
 
 
 @pytest.mark.parametrize("name, value", [("rtol", 0.0), ("atol", -1.0), ("rtol", np.nan)])

@@ -20,7 +20,12 @@ calibration pins it: the normals' mean rotation from the design (the least-squar
 spans (a stiff penalty in the normal equations). The calibrated frame is therefore the sensors' mean
 frame; to compare calibrated normals with true ones, take that rotation out of the truth first
 (:func:`common_rotation`). Other combinations are weakly seen (a thermopile's normal, from the broad
-Earth disk alone) and stay close to their prior; ``Calibration.sigma`` says how well each was found.
+Earth disk alone) and stay close to their prior; ``Calibration.sigma`` says how well each was found, and
+``Calibration.tolerances`` gives the same 1-sigma per channel as :class:`pilsencube.sensors.Tolerances`, for
+``estimate(readings, method="ml", sensors=cal.sensors, tolerances=cal.tolerances)``. The common rotation is
+not in them: an estimate with the calibrated sensors is in the calibrated frame, and its 1-sigma covers the
+error there; against the structure's frame the unseen mean misalignment (about ``alignment_deg / 2`` per axis
+for six faces) adds to every direction.
 
 Sources:
 

@@ -20,8 +20,9 @@ photodiodes, V for the thermopiles: their additive output offset), ``alpha_c`` t
 coefficient of responsivity (1/K) and ``T_cube`` the cube's temperature (a per-scene input of
 ``simulate``; ``T_ref`` = 298.15 K).
 
-:class:`Tolerances` gives the rms of each error over built cubes, and :meth:`SensorSet.perturbed` draws
-one built cube. Faults (:data:`FAULT_KINDS`) are per channel, as Basilisk's coarse Sun sensor has them.
+:class:`Tolerances` gives the rms of each error over built cubes (one for every channel, or one per
+channel, face or thermopile), and :meth:`SensorSet.perturbed` draws one built cube. Faults
+(:data:`FAULT_KINDS`) are per channel, as Basilisk's coarse Sun sensor has them.
 
 Sources:
 

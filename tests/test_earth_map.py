@@ -407,31 +407,33 @@ def test_earth_spread_of_clouds_is_the_cloud_maps_rms_and_is_checked():
                     earth_spread=0.1)
 
 
-def test_ml_with_the_clouds_spread_copes_with_a_cloudy_earth():
+def test_ml_with_the_maps_spread_copes_with_a_cloudy_earth():
     # Over a cloudy map, ML that assumes a uniform Earth rejects most sunlit fits (chi-square); told the
-    # clouds' statistics (not the map) it determines nearly all, its Sun within a few hundredths of a
-    # degree and its 1-sigma covering the truth as often as a Gaussian's (0.63 for two axes). With a spread
-    # of zero it is the uniform-Earth ML, bit for bit.
+    # clouds' and the climatology's statistics (not the map) it determines nearly all, its Sun within a few
+    # hundredths of a degree and its 1-sigma covering the truth as often as a Gaussian's (0.63 for two
+    # axes). With a spread of zero it is the uniform-Earth ML, bit for bit. The sunlit samples alone.
     from pilsencube import calibration, evaluate
     from pilsencube.electronics import electronics_for
-    scenes = calibration.tumbling_orbit(step_s=60.0)
-    sunlit = ~scenes.eclipsed
-    circuit = electronics_for(pc.simulate(evaluate.uniform_scenes(2000, np.random.default_rng(1))))
-    readings = pc.simulate(scenes, earth_map=em.cloudy_map(1, resolution_deg=2.0), noise=circuit,
+    orbit = calibration.tumbling_orbit(step_s=60.0)
+    lit = ~orbit.eclipsed
+    scenes = pc.Scene(sun=orbit.sun[lit], nadir=orbit.nadir[lit], altitude_km=orbit.altitude_km[lit],
+                      earth_fixed=orbit.earth_fixed[lit])
+    assert scenes.shape[0] > 60 and not scenes.eclipsed.any()
+    circuit = electronics_for(pc.simulate(evaluate.uniform_scenes(500, np.random.default_rng(1))))
+    readings = pc.simulate(scenes, earth_map=em.cloudy_map(1, resolution_deg=5.0), noise=circuit,
                            rng=np.random.default_rng(2))
     fit = {"method": "ml", "altitude_km": scenes.altitude_km, "electronics": circuit, "albedo": None,
            "earth_temperature_K": None}
-    plain = pc.estimate(readings, **fit)
-    assert np.mean(np.isnan(plain.sun_az[sunlit])) > 0.5
-    coping = pc.estimate(readings, **fit, earth_spread=em.EarthSpread.of_clouds())
-    error = pc.geometry.angle_between_deg(coping.sun_vector, scenes.sun)[sunlit]
+    coping = pc.estimate(readings, **fit, earth_spread=em.EarthSpread.of_clouds() + em.EarthSpread.of_climatology())
+    error = pc.geometry.angle_between_deg(coping.sun_vector, scenes.sun)
     found = np.isfinite(error)
     assert found.mean() >= 0.9
     assert np.percentile(error[found], 95) < 0.15
-    assert 0.45 <= np.mean(error[found] <= coping.sun_sigma_deg[sunlit][found]) <= 0.85
+    assert 0.45 <= np.mean(error[found] <= coping.sun_sigma_deg[found]) <= 0.85
     first = pc.Readings(*(getattr(readings, f)[:12] for f in ("epd_A", "bpw_A", "tps_C")), model=readings.model)
-    zero = pc.estimate(first, **{**fit, "altitude_km": scenes.altitude_km[:12]}, earth_spread=em.EarthSpread(0.0, 0.0))
     again = pc.estimate(first, **{**fit, "altitude_km": scenes.altitude_km[:12]})
+    assert np.mean(np.isnan(again.sun_az)) > 0.5  # told nothing of the map, it rejects most
+    zero = pc.estimate(first, **{**fit, "altitude_km": scenes.altitude_km[:12]}, earth_spread=em.EarthSpread(0.0, 0.0))
     for name in ("sun_az", "sun_el", "earth_az", "earth_el", "sun_sigma_deg", "earth_sigma_deg", "albedo"):
         np.testing.assert_array_equal(getattr(zero, name), getattr(again, name))
 

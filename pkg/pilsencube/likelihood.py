@@ -664,8 +664,10 @@ def earth_covariance(scene, electronics, spread):
     '0.24'
     """
     albedo, olr, ground = _earth_node_slopes(scene, electronics)
-    gap = ground[..., :, None, :] - ground[..., None, :, :]
-    squared = np.sum(gap**2, axis=-1)
+    norms = np.sum(ground**2, axis=-1)
+    squared = np.clip(norms[..., :, None] + norms[..., None, :] - 2 * ground @ np.swapaxes(ground, -1, -2), 0.0, None)
+    tps = slice(2 * (olr.shape[-2] // 3), None)  # the OLR reaches the thermopiles alone
+    olr_t = olr[..., tps, :]
     # The nodes' offsets along the local horizontal, Earth radii (..., 2, M): a gradient part's plane.
     offsets = np.einsum("...mi,...ki->...km", ground, tangent_basis(scene.nadir)) / EARTH_RADIUS_M
     total = 0.0
@@ -677,7 +679,13 @@ def earth_covariance(scene, electronics, spread):
             total = total + a @ np.swapaxes(a, -1, -2) + o @ np.swapaxes(o, -1, -2) + cross + np.swapaxes(cross, -1, -2)
             continue
         correlation = np.exp(-squared / (2 * (1e3 * float(part.correlation_km)) ** 2))
-        field = np.concatenate([sa * albedo, so * olr], axis=-1)  # (..., 3F, 2M)
-        joint = np.block([[correlation, r * correlation], [r * correlation, correlation]])
-        total = total + field @ joint @ np.swapaxes(field, -1, -2)
+        # [sa J_a, so J_o] [[C, r C], [r C, C]] [sa J_a, so J_o]^T, by blocks (J_o is zero but on the thermopiles)
+        spread_a = (sa * albedo) @ correlation  # (..., 3F, M)
+        cov = spread_a @ np.swapaxes(sa * albedo, -1, -2)
+        if so:
+            cross = r * spread_a @ np.swapaxes(so * olr_t, -1, -2)  # (..., 3F, F)
+            cov[..., :, tps] += cross
+            cov[..., tps, :] += np.swapaxes(cross, -1, -2)
+            cov[..., tps, tps] += (so * olr_t) @ correlation @ np.swapaxes(so * olr_t, -1, -2)
+        total = total + cov
     return total

@@ -174,19 +174,17 @@ def calibrated(n, electronics, seed, step_s):
     return out
 
 
-#: Two explanations of a scene's readings whose chi-squares differ by less than this are equally good: a
-#: likelihood ratio below 100 does not name the faulty channel.
-EQUALLY_GOOD = 2 * np.log(100.0)
-
-
 def faults(nf, electronics, seed):
     """Section 3. Where the fault moves its reading by > 10 sigma, three kinds of scene:
 
     - masked: a healthy cube explains the readings (ML's fit without rejection, or the fit from the true
       scene with every channel, passes the chi-square test): no test can see the fault there;
-    - equally good: ML names one other channel, its fit passes the test and explains the readings about
-      as well as the true scene with the faulty channel left out (chi-square within EQUALLY_GOOD):
-      the readings cannot say which of the two is faulty (for a thermopile most often the one opposite);
+    - equally good: ML does not name the faulty channel, and the readings cannot say which channel is:
+      the package flags it (Estimate.fault_ambiguous: another channel left out explains them within a
+      likelihood ratio of 100, ml.EQUALLY_GOOD), or, by the oracle, ML names one other channel, its fit
+      passes the test and explains the readings about as well as the true scene with the faulty channel
+      left out (chi-square within EQUALLY_GOOD). 'oracle only' counts the scenes the oracle calls equally
+      good and the flag does not (the search never tried the faulty channel there);
     - decidable: the others. The target (found in >= 99 %) is over these; 'found' over all is reported too.
     """
     from pilsencube.attitude import ml  # the oracle fits (ml._explained)
@@ -203,8 +201,8 @@ def faults(nf, electronics, seed):
     out = {}
     print(f"\n3. Faults, {nf} scenes of one built cube (where the fault moves the reading > 10 sigma: masked, "
           f"equally good, decidable)")
-    print(f"{'channel / kind':22s} {'moved':>6s} {'masked':>7s} {'equal':>6s} {'found':>6s} {'decid.':>7s} "
-          f"{'others':>7s} {'Sun med':>8s} {'bound':>7s} {'ratio':>6s} {'undet':>6s} {'s':>5s}")
+    print(f"{'channel / kind':22s} {'moved':>6s} {'masked':>7s} {'equal':>6s} {'oracle':>6s} {'found':>6s} "
+          f"{'decid.':>7s} {'others':>7s} {'Sun med':>8s} {'bound':>7s} {'ratio':>6s} {'undet':>6s} {'s':>5s}")
     for channel in ("bpw1", "tps2"):
         c = NOMINAL.channel_index(channel)
         remaining = evaluate.crlb(scenes, electronics=electronics, tolerances=TOLERANCES, without=[c])
@@ -225,8 +223,10 @@ def faults(nf, electronics, seed):
             masked = plain.consistent | (healthy <= healthy_limit)
             found = est.faulty[:, c]
             named = np.sum(est.faulty, axis=-1)
-            equal = (~found & (named == 1) & est.consistent
-                     & (est.per_detector["chi2"] <= without + EQUALLY_GOOD) & ~masked)
+            flagged = ~found & est.fault_ambiguous & ~masked
+            oracle_only = (~found & (named == 1) & est.consistent & ~flagged & ~masked
+                           & (est.per_detector["chi2"] <= without + ml.EQUALLY_GOOD))
+            equal = flagged | oracle_only
             decidable = big & ~masked & ~equal
             others = named - found
             sun_err, _ = errors(est, scenes)
@@ -236,13 +236,15 @@ def faults(nf, electronics, seed):
             key = f"{channel} {kind}"
             share = (lambda x, where: float(np.mean(x[where])) if where.any() else np.nan)  # noqa: E731
             out[key] = {"moved_10sigma": float(np.mean(big)), "masked": share(masked, big),
-                        "equally_good": share(equal, big), "detected": share(found, big),
+                        "equally_good": share(equal, big), "equally_good_oracle_only": share(oracle_only, big),
+                        "flagged": share(est.fault_ambiguous, big), "detected": share(found, big),
                         "detected_decidable": share(found, decidable), "decidable": int(decidable.sum()),
                         "detected_sunlit": share(found, rows), "other_channels_left_out": share(others > 0, big),
                         "sun": s, "remaining_bound_sun_median": bound, "ratio": s["median"] / bound,
                         "seconds": seconds}
             r = out[key]
             print(f"{key:22s} {r['moved_10sigma']:6.0%} {r['masked']:7.1%} {r['equally_good']:6.1%} "
+                  f"{r['equally_good_oracle_only']:6.1%} "
                   f"{r['detected']:6.1%} {r['detected_decidable']:7.1%} {r['other_channels_left_out']:7.1%} "
                   f"{s['median']:8.3f} {bound:7.3f} {r['ratio']:6.2f} {s['undetermined']:6.1%} {seconds:5.1f}")
     return out

@@ -49,6 +49,13 @@ class Estimate:
         Maximum likelihood with ``tolerances`` or ``reject_faults`` (None otherwise): True for the
         channels (stacked EPD 1-6, BPW 1-6, TPS 1-6) the scene's fit left out as faulty, found by their
         residuals.
+    fault_ambiguous : ndarray of bool, shape (...), or None
+        Maximum likelihood with ``faulty`` (None otherwise): True where the fit that leaves out the
+        ``faulty`` channels passes the chi-square test and another channel left out instead explains the
+        readings about as well (a likelihood ratio below 100,
+        :data:`pilsencube.attitude.ml.EQUALLY_GOOD`): the readings do not say which of them is faulty.
+        There ``sun_sigma_deg`` and ``earth_sigma_deg`` are widened to cover the other explanation's
+        directions too.
 
     Examples
     --------
@@ -77,6 +84,7 @@ class Estimate:
     albedo: np.ndarray | None = None
     earth_temperature_K: np.ndarray | None = None
     faulty: np.ndarray | None = None
+    fault_ambiguous: np.ndarray | None = None
 
     @property
     def sun_vector(self):

@@ -85,7 +85,7 @@ def detectors(n=300, seed=1):
     fine = earth.cap_integrals(sun, nadir, altitude, table, nodes=(8, 8), rule="split")
     rows = {}
     for name, rule, nodes in (("azimuthal", "azimuthal", None), ("split", "split", None), ("rings", "rings", None),
-                              ("rings (4, 8, 4, 8)", "rings", (4, 8, 4, 8))):
+                              ("rings (4, 4, 8)", "rings", (4, 4, 8))):
         kernels = earth.cap_integrals(sun, nadir, altitude, table, nodes=nodes, rule=rule)
         for d, detector in enumerate(("EPD", "BPW", "TPS")):
             for k, kernel in enumerate(("albedo", "earth_view")):

@@ -346,17 +346,18 @@ def test_rings_rule_is_accurate_to_the_noise(cap_reference):
 
 def test_rings_rule_with_the_photodiodes_responses(rng):
     # cos^n responses vanish as a power at the face's horizon: measured against a fine split rule (8 x 8 nodes,
-    # itself within 1e-4 % of 12 x 12) 0.03 % median and 0.8 % worst kernel per face, 0.003 % and 0.13 % with
-    # (4, 8, 4, 8) nodes; the tolerances are what it reaches, on 120 random scenes.
+    # itself within 1e-4 % of 12 x 12) per face and kernel 0.1 % median and 0.6 % worst, 0.006 % and 0.15 % with
+    # (4, 5, 8) nodes; the tolerances are what it reaches, on 120 random scenes.
     sun, nadir = random_unit_vectors(rng, 120), random_unit_vectors(rng, 120)
     altitude = rng.uniform(400.0, 800.0, 120)
     table = earth.response_table([det.EPD365.angular_response, det.BPW21.angular_response], size=65536)
     fine = earth.cap_integrals(sun, nadir, altitude, table, nodes=(8, 8), rule="split")
-    for nodes, median, worst in ((None, 1e-3, 1e-2), ((4, 8, 4, 8), 1e-4, 3e-3)):
+    for nodes, median, worst in ((None, 1.5e-3, 8e-3), ((4, 5, 8), 1e-4, 2e-3)):
         rings = earth.cap_integrals(sun, nadir, altitude, table, nodes=nodes, rule="rings")
         seen = fine > 1e-3 * np.pi
-        error = np.abs(rings - fine)[seen] / fine[seen]
-        assert np.median(error) < median and error.max() < worst, (nodes, np.median(error), error.max())
+        for k in range(2):  # the albedo and the Earth's disk, each
+            error = np.abs(rings[:, k] - fine[:, k])[seen[:, k]] / fine[:, k][seen[:, k]]
+            assert np.median(error) < median and error.max() < worst, (nodes, k, np.median(error), error.max())
         assert np.all(rings[fine > 1e-9] > 0)
 
 

@@ -574,9 +574,9 @@ def face_kernels(cap, table, radiance_weights):
 
 
 #: Nodes of ``rule="rings"`` (:func:`cap_integrals`): Gauss-Legendre nodes on each piece of the radius (3 pieces
-#: for the albedo, 2 for the Earth's disk), nodes on a ring's lit arc seen by the face (5 where it is one arc,
-#: 3 + 3 where it is two) and nodes on the face's arc of the disk: per face 12 rings x 6 + 8 rings x 4 = 104.
-RING_CAP_NODES = (4, 5, 3, 4)
+#: for the albedo, 2 for the Earth's disk), on each of the two arcs of a ring's lit ground seen by the face (the
+#: two pieces of it, or one arc's halves) and on the face's arc of the disk: per face 12 x 6 + 8 x 4 = 104.
+RING_CAP_NODES = (4, 3, 4)
 
 _GATHER_TABLES = {}
 
@@ -624,19 +624,6 @@ def _rings(lo, cuts, rho, n):
     return eta, sin_eta, (-width * w[:, None]).reshape(rings, lo.size) * s * sin_eta
 
 
-def _arc_slots(n_one, n_two):
-    """Node slots of one ring: ``n_one`` Gauss-Legendre nodes on a single arc, or ``n_two`` on each of two.
-    Per layout, rows (arc index, position in the arc in [0, 1], weight) of the max(n_one, 2 n_two) slots."""
-    slots = max(n_one, 2 * n_two)
-    one, two = np.zeros((3, slots)), np.zeros((3, slots))
-    x, w = _gauss_legendre(n_one)
-    one[1, :n_one], one[2, :n_one] = (x + 1) / 2, w / 2
-    x, w = _gauss_legendre(n_two)
-    two[0, n_two:2 * n_two] = 1.0
-    two[1, :2 * n_two], two[2, :2 * n_two] = np.tile((x + 1) / 2, 2), np.tile(w / 2, 2)
-    return one, two
-
-
 def _arc_sums(table, psi, weights, a, b, light=None):
     """sum over the nodes psi (S, K, M) (the face's frame) of weights g(a + b cos psi), times
     max(c + e cos(psi + delta), 0) with ``light`` = (c, e, delta): (M, D). float32, in place."""
@@ -665,9 +652,10 @@ def _arc_sums(table, psi, weights, a, b, light=None):
     return (weights @ response)[:, 0, :table.shape[1]]
 
 
-def _ring_integrals(sun, nadir, altitude_km, table, nodes, normals=FACE_NORMALS):
-    """:func:`cap_integrals`' ``rule="rings"`` for plates of ``normals`` (F, 3): (D, 2, ..., F), sr."""
-    n_radial, n_one, n_two, n_view = nodes
+def _ring_integrals(sun, nadir, altitude_km, table, nodes, normals=FACE_NORMALS, albedo_only=False):
+    """:func:`cap_integrals`' ``rule="rings"`` for plates of ``normals`` (F, 3): (D, 2, ..., F), sr
+    ((D, ..., F), the albedo alone, with ``albedo_only``)."""
+    n_radial, n_arc, n_view = nodes
     sun, nadir = np.broadcast_arrays(np.asarray(sun, float), np.asarray(nadir, float))
     altitude_km = np.asarray(altitude_km, dtype=float)
     shape = np.broadcast_shapes(sun.shape[:-1], altitude_km.shape)
@@ -714,16 +702,19 @@ def _ring_integrals(sun, nadir, altitude_km, table, nodes, normals=FACE_NORMALS)
     lo0, hi0 = np.where(both, -np.pi, lo0), np.where(both, 0.0, hi0)  # a whole ring: two half rings
     lo1, hi1 = np.where(both, 0.0, lo1), np.where(both, np.pi, hi1)
     width0, width1 = np.maximum(hi0 - lo0, 0.0), np.maximum(hi1 - lo1, 0.0)
+    # Two arcs of n_arc nodes each: the two pieces, or one arc's halves (no branch per node).
     two = width1 > 0.0
-    one_arc, two_arcs = (s[:, :, None, None] for s in _arc_slots(n_one, n_two))
-    second = np.where(two, two_arcs[0], one_arc[0]) > 0
-    width = np.where(second, width1, width0).astype(f32)  # (S, K, M)
-    psi = np.where(second, lo1 - d, lo0 - d).astype(f32)
-    psi += width * np.where(two, two_arcs[1], one_arc[1]).astype(f32)
-    weights = width * np.where(two, two_arcs[2], one_arc[2]).astype(f32)
+    half = np.where(two, width0, width0 / 2)
+    start = np.stack([lo0, np.where(two, lo1, lo0 + half)]) - d  # (2, K, M), the face's frame
+    width = np.stack([half, np.where(two, width1, half)]).astype(f32)[:, None]  # (2, 1, K, M)
+    x, w = _gauss_legendre(n_arc)
+    psi = start.astype(f32)[:, None] + width * ((x + 1) / 2).astype(f32)[:, None, None]  # (2, A, K, M)
+    weights = width * (w / 2).astype(f32)[:, None, None]
     weights *= ring_w.astype(f32)
     albedo = _arc_sums(table, psi, weights, a.astype(f32), b.astype(f32),
                        (c.astype(f32), e.astype(f32), d.astype(f32)))
+    if albedo_only:
+        return np.moveaxis(albedo.astype(float).reshape(shape + (f, table.shape[1])), -1, 0)
     # The Earth's disk: the face's arc alone, symmetric about psi - delta = 0.
     eta, sin_eta, ring_w = _rings(face_lo, [face_cut], rho, n_radial)
     a, b = nz * np.cos(eta), nh * sin_eta
@@ -762,9 +753,10 @@ def cap_integrals(sun, nadir, altitude_km, table, nodes=None, rule="azimuthal"):
     always gets its own. For a cosine receiver against the reference: 0.0005 % (median) and 0.06 % (worst
     lit face), never 0 on lit ground; the Earth's disk (index 1) within 0.06 % of
     :func:`plate_sphere_view_factor` per face. Other responses are less smooth on an arc: the photodiodes'
-    cos^n (n 1.2-1.6) vanish as a power n at the face's horizon (0.03 % median, 0.8 % worst face against a
-    fine split rule; 0.003 % and 0.13 % with ``nodes=(4, 8, 4, 8)``), and the thermopile's narrow response
-    (50 % at 40 deg) needs many more nodes across a wide arc than these (several per cent): a rule for
+    cos^n (n 1.2-1.6) vanish as a power n at the face's horizon (against a fine split rule, per face: 0.05 %
+    median and 0.6 % worst of the albedo, 0.1 % and 0.2 % of the disk; 0.004 % and 0.15 % with
+    ``nodes=(4, 5, 8)``), and the thermopile's narrow response (50 % at 40 deg) needs many more nodes across
+    a wide arc than these (several per cent; 0.3 % median at ``(6, 6, 12)``): a rule for
     cosine-like responses. It costs several times the azimuthal rule in numpy
     (``benchmarks/cap_integral.py``), which is why :func:`pilsencube.simulate` does not use it.
 
@@ -779,7 +771,7 @@ def cap_integrals(sun, nadir, altitude_km, table, nodes=None, rule="azimuthal"):
     nodes : tuple of int, optional
         Nodes of the rule (:func:`cap_quadrature`'s ``n_radial``, ``n_azimuth``). Azimuthal: in cos(eta)
         and in azimuth, default :data:`CAP_NODES`; fewer are faster and coarser: (3, 8) costs about a third
-        of the default and stays within ~0.4 % (median) of the brightest face. Rings: four numbers,
+        of the default and stays within ~0.4 % (median) of the brightest face. Rings: three numbers,
         default :data:`RING_CAP_NODES`.
     rule : {"azimuthal", "split", "rings"}
         :func:`cap_quadrature`'s rule, or ``"rings"``, nodes per face (above).
@@ -961,7 +953,8 @@ def _tabulated_rings(altitude_km, table, nodes, sun, grid, earth_view):
         return np.stack([np.sin(f) * np.cos(a), -np.sin(f) * np.sin(a), np.cos(f)], axis=-1).reshape(-1, 3)
 
     plates = normals(azimuth_deg)
-    albedo = np.stack([_ring_integrals(one, nadir, altitude_km, table, nodes, plates)[:, 0] for one in sun], axis=1)
+    albedo = np.stack([_ring_integrals(one, nadir, altitude_km, table, nodes, plates, albedo_only=True)
+                       for one in sun], axis=1)
     albedo = albedo.reshape((table.shape[1],) + sun_deg.shape + face_deg.shape + azimuth_deg.shape)
     albedo = np.ascontiguousarray(albedo, dtype=np.float32)
     if not earth_view:

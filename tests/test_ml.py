@@ -195,6 +195,38 @@ def test_a_channel_the_assumed_hardware_marks_faulty_is_left_out():
     assert np.nanmedian(told["faulty"]) < 0.05
 
 
+def test_equally_good_explanations_are_flagged_and_widen_sigma():
+    """Another channel left out whose fit passes the test within EQUALLY_GOOD of the kept one: the scene is
+    flagged and each 1-sigma covers that fit's direction (the Sun's not where the photodiodes are dark);
+    a fit that fails the test, the same channel from another start, or a kept fit that fails do not count."""
+    from pilsencube.attitude.ml import EQUALLY_GOOD, _flag_equally_good
+    sun = np.tile([1.0, 0.0, 0.0], (4, 1))
+    nadir = np.tile([0.0, 0.0, -1.0], (4, 1))
+    fit = {"sun": sun, "nadir": nadir, "cost": np.array([10.0, 10.0, 50.0, 10.0]), "limit": np.full(4, 20.0),
+           "sun_sigma": np.full(4, 0.5), "earth_sigma": np.full(4, 1.0)}
+    removed = np.zeros((5, 18), dtype=bool)
+    removed[:, 13] = True  # every scene's kept fit leaves out TPS 2; scene 4 was never searched
+    bad = np.arange(4)
+    tilt = np.radians(10.0)
+    turned = np.array([np.cos(tilt), np.sin(tilt), 0.0])
+    opposite = np.eye(18, dtype=bool)[[15] * 4]
+    tried = [(bad, opposite, np.array([turned, turned, turned, sun[0]]), np.array([-turned[[1, 2, 0]]] * 4),
+              np.array([10.0 + 0.9 * EQUALLY_GOOD, 25.0, 15.0, 10.0 + 1.1 * EQUALLY_GOOD]), np.full(4, 20.0)),
+             (bad, np.eye(18, dtype=bool)[[13] * 4], np.array([turned] * 4), nadir, np.full(4, 9.0), np.full(4, 20.0))]
+    ambiguous = np.zeros(5, dtype=bool)
+    dark = np.array([False, False, False, False, False])
+    _flag_equally_good(bad, tried, fit, removed, ambiguous, dark)
+    assert ambiguous.tolist() == [True, False, False, False, False]
+    assert fit["sun_sigma"][0] == pytest.approx(np.hypot(0.5, 10.0))
+    far = np.degrees(np.arccos(np.dot(-turned[[1, 2, 0]], nadir[0])))
+    assert fit["earth_sigma"][0] == pytest.approx(np.hypot(1.0, far))
+    assert fit["sun_sigma"][1:].tolist() == [0.5] * 3 and fit["earth_sigma"][1:].tolist() == [1.0] * 3
+    # Where the photodiodes are dark the Sun is not reported: only the Earth's 1-sigma widens.
+    fit.update(sun_sigma=np.full(4, 0.5), earth_sigma=np.full(4, 1.0))
+    _flag_equally_good(bad, tried, fit, removed, ambiguous, np.array([True, False, False, False, False]))
+    assert fit["sun_sigma"][0] == 0.5 and fit["earth_sigma"][0] == pytest.approx(np.hypot(1.0, far))
+
+
 def test_eclipsed_earth_is_determined_and_its_sigma_covers():
     """Behind the Earth's disk the Sun lights no ground in view and moves the readings only through the cap
     quadrature's azimuths (up to several thermopile noise rms): that bounded spread is in the dark scenes'

@@ -95,6 +95,7 @@ MIRROR_SCREEN = 3.0
 #: Another explanation is far from the fit (an ambiguity) beyond this many of the fit's 1-sigma.
 MIRROR_APART = 3.0
 
+
 def _sigma(readings, electronics, curves):
     if electronics is not None:
         return likelihood.measured_sigma(readings, electronics)
@@ -713,6 +714,7 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
             for store, value in zip(rest, result):
                 store[where] = value
         return Scene._trusted(**fitted), rest
+    ambiguous = np.zeros(n, dtype=bool)
     for _ in range(MAX_FAULTY if reject_faults else 0):
         excess = fit["cost"] - fit["limit"]
         bad = np.flatnonzero(excess > 0)
@@ -727,11 +729,15 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
         ranked = _ranked_channels(start, observed[bad], whitening(bad), model, electronics, free, told)
         candidates = [(ranked[:, 0], None), (ranked[:, 1], None)]
         suns = []
-        variance = sigma[bad] ** 2  # each reading's, noise and hardware (not ``spread``: the Earth's)
-        if tolerances is not None:
-            derivatives = likelihood.hardware_derivatives(start, model, electronics, told, tolerances)
-            variance = variance + np.diagonal(hardware_covariance(derivatives, tolerances, told or NOMINAL),
-                                              axis1=-2, axis2=-1)
+
+        def variance_at(scene):
+            """Each reading's variance at ``scene``: noise and hardware (not ``spread``: the Earth's)."""
+            if tolerances is None:
+                return sigma[bad] ** 2
+            derivatives = likelihood.hardware_derivatives(scene, model, electronics, told, tolerances)
+            return sigma[bad] ** 2 + np.diagonal(hardware_covariance(derivatives, tolerances, told or NOMINAL),
+                                                 axis1=-2, axis2=-1)
+        variance = variance_at(start)
         # A thermopile's fault moves nadir: nadir from a grid, the Sun as fitted, by a cost that no single
         # channel can dominate (each squared normalised residual capped at ROBUST_CAP).
         robust = _robust_nadir(start, observed[bad], variance, model, electronics, told, outside)
@@ -746,8 +752,11 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
                          albedo=float(start_albedo), earth_temperature_K=float(start_temperature))
             suns.append(seen)
         for seen in suns + [robust]:
+            # Each reading's distance in its spread where that start predicts it (at the fit a channel the
+            # fault made bright has a wide spread, and one the fit left dark a narrow one).
             far = np.abs(observed[bad] - likelihood.predicted_measured(seen, model, electronics, sensors=told))
-            candidates.append((np.argmax(np.where(removed[bad], -np.inf, far / np.sqrt(variance)), axis=-1), seen))
+            far = far / np.sqrt(variance_at(seen))
+            candidates.append((np.argmax(np.where(removed[bad], -np.inf, far), axis=-1), seen))
         # Then, where no candidate explains the readings or the best leaves out a thermopile: the
         # FAULT_CANDIDATES thermopiles whose absence a grid of nadirs and Earth temperatures explains best,
         # each from the grid's best point without it (the Sun behind the Earth where the photodiodes are
@@ -756,6 +765,7 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
         thermopiles = range(2 * faces, 3 * faces)
         late = len(candidates)
         candidates += [(None, None)] * FAULT_CANDIDATES
+        tried = []  # every candidate fit: (rows of bad, channels left out, Sun, nadir, chi-square, limit)
         best = {"excess": excess[bad].copy(), "left_out": removed[bad].copy(), "rest": [fit[k][bad].copy() for k in
                 ("cost", "limit", "sun_sigma", "earth_sigma")], "scene": {k: fit[k][bad].copy() for k in
                 ("sun", "nadir", "albedo", "earth_temperature_K")}}
@@ -765,10 +775,21 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
                                         | np.any((best["left_out"] & ~removed[bad])[:, 2 * faces:], axis=-1))
                 if needed.size == 0:
                     break
-                (_, *alone), least = _robust_nadir(_rows(start, needed), observed[bad[needed]], variance[needed],
-                                                   model, electronics, told, outside, without=thermopiles,
-                                                   dark=photodiodes_dark[bad[needed]],
-                                                   temperatures=(start_temperature,))
+                # The grid from the fit's Sun and from the BPWs' own (a thermopile's fault pulls the fitted Sun
+                # too, through the albedo it puts on the photodiodes), the better kept for each thermopile.
+                m = needed.size
+                own = np.where(np.isfinite(one_kind[1][0][bad[needed], :1]), suns[1].sun[needed], start.sun[needed])
+                both = Scene._trusted(**{**{name: np.concatenate([getattr(start, name)[needed]] * 2)
+                                            for name in _FIELDS}, "sun": np.concatenate([start.sun[needed], own])})
+                (_, *alone), least = _robust_nadir(both, np.tile(observed[bad[needed]], (2, 1)),
+                                                   np.tile(variance[needed], (2, 1)), model, electronics, told,
+                                                   outside, without=thermopiles,
+                                                   dark=np.tile(photodiodes_dark[bad[needed]], 2),
+                                                   earths=((start_albedo, start_temperature),))
+                second = least[:, m:] < least[:, :m]  # (thermopiles, m)
+                least = np.where(second, least[:, m:], least[:, :m])
+                alone = [_where(second[t], _rows(grid, np.arange(m, 2 * m)), _rows(grid, np.arange(m)))
+                         for t, grid in enumerate(alone)]
                 for k, order in enumerate(np.argsort(least, axis=0, kind="stable")[:FAULT_CANDIDATES]):
                     fields = {name: np.array(getattr(start, name), dtype=float) for name in _FIELDS}
                     for t, grid_start in enumerate(alone):
@@ -796,6 +817,7 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
             else:
                 begin = _rows(origin, rows)
             scene, rest = refit(bad[rows], begin, left_out)
+            tried.append((rows, left_out, scene.sun, scene.nadir, rest[0], rest[1]))
             trial_excess = rest[0] - rest[1]
             better = trial_excess < best["excess"][rows]
             chosen = rows[better]
@@ -810,6 +832,7 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
             fit[name][bad] = value
         for name, value in zip(("cost", "limit", "sun_sigma", "earth_sigma"), best["rest"]):
             fit[name][bad] = value
+        _flag_equally_good(bad, tried, fit, removed, ambiguous, photodiodes_dark)
     # Mirrored explanations (the cube's symmetries near each fitted direction), where cheap and needed.
     _mirror_ambiguity(fit, observed, sigma, whitening, photodiodes_dark, removed, free, outside, model, electronics,
                       iterations, told, altitude_km)
@@ -833,7 +856,7 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
     out = {name: value.reshape(shape) for name, value in out.items()}
     faulty = removed.reshape(shape + (observed.shape[-1],)) if reject_faults else None
     return Estimate(**out, per_detector={"chi2": cost.reshape(shape), "chi2_limit": fit["limit"].reshape(shape)},
-                    method="ml", faulty=faulty)
+                    method="ml", faulty=faulty, fault_ambiguous=ambiguous.reshape(shape) if reject_faults else None)
 
 
 def _mirror_ambiguity(fit, observed, sigma, whitening, dark, removed, free, outside, model, electronics, iterations,
@@ -946,6 +969,36 @@ MAX_FAULTY = 2
 FAULT_CANDIDATES = 3
 
 
+#: Two explanations of a scene's readings, each leaving out its own channels, whose chi-squares differ by less
+#: than this are equally good: a likelihood ratio below 100 does not say which channel is faulty.
+EQUALLY_GOOD = 2 * np.log(100.0)
+
+
+def _flag_equally_good(bad, tried, fit, removed, ambiguous, dark):
+    """Flag (``ambiguous``) the scenes ``bad`` whose kept fit passes the chi-square test and that another
+    candidate fit of the search, leaving out other channels, explains about as well: it passes the test
+    too and its chi-square is within :data:`EQUALLY_GOOD` of the kept one's. Each such scene's 1-sigma
+    (``fit["sun_sigma"]``, ``fit["earth_sigma"]``, deg) grows to cover the farthest of those
+    explanations: sqrt(sigma^2 + d^2), d the angle between its direction and the kept one (the Sun's
+    not where the photodiodes are ``dark``: it is not reported there). In place; (m,) ``bad``, each
+    ``tried`` entry (rows of ``bad``, channels left out, Sun, nadir, chi-square, limit).
+    """
+    cost, limit = fit["cost"][bad], fit["limit"][bad]
+    flagged = np.zeros(bad.size, dtype=bool)
+    apart = {"sun": np.zeros(bad.size), "nadir": np.zeros(bad.size)}
+    for rows, left_out, sun, nadir, trial_cost, trial_limit in tried:
+        other = (np.any(left_out != removed[bad[rows]], axis=-1) & (trial_cost <= trial_limit)
+                 & (cost[rows] <= limit[rows]) & (trial_cost <= cost[rows] + EQUALLY_GOOD))
+        flagged[rows] |= other
+        for name, direction in (("sun", sun), ("nadir", nadir)):
+            angle = np.degrees(np.arccos(np.clip(np.sum(direction * fit[name][bad[rows]], axis=-1), -1.0, 1.0)))
+            apart[name][rows] = np.maximum(apart[name][rows], np.where(other, angle, 0.0))
+    apart["sun"] = np.where(dark[bad], 0.0, apart["sun"])
+    ambiguous[bad] = flagged
+    for name, key in (("sun", "sun_sigma"), ("nadir", "earth_sigma")):
+        fit[key][bad] = np.where(flagged, np.hypot(fit[key][bad], apart[name]), fit[key][bad])
+
+
 def _diagonal_weights(sigma, removed):
     """Whitening matrices of independent readings with the ``removed`` channels left out, (m, C, C)."""
     return np.where(removed[..., None, :], 0.0, np.eye(sigma.shape[-1]) / sigma[..., None, :])
@@ -957,15 +1010,16 @@ ROBUST_CAP = 100.0
 
 
 def _robust_nadir(scene, observed, spread, model, electronics, sensors, outside, without=(), dark=None,
-                  temperatures=()):
+                  earths=()):
     """Each scene with nadir moved to the grid direction that best explains the readings robustly.
 
     ``ROBUST_NADIRS`` directions (a golden-angle spiral), the Sun and the rest as in ``scene``; the cost
     sums each channel's squared normalised residual (``spread``: their variances) capped at ``ROBUST_CAP``,
     so a single faulty channel cannot pull nadir to itself. A Sun the photodiodes see stays outside the
     Earth's disk (nadir turned away by ``outside`` rad where needed); where ``dark`` (the photodiodes see
-    no Sun) the Sun stays behind the Earth's centre, wherever nadir is. ``temperatures`` (K): Earth
-    temperatures tried besides the scene's own (a faulty thermopile pulls the fitted one). With
+    no Sun) the Sun stays behind the Earth's centre, wherever nadir is. ``earths``: (albedo, Earth
+    temperature in K) pairs tried besides the scene's own (a faulty thermopile pulls the fitted ones,
+    often to a bound of the albedo). With
     ``without`` (channels): a list, that scene and then, for each channel of ``without``, the grid's best
     with it left out (the same forward-model calls).
     """
@@ -974,18 +1028,19 @@ def _robust_nadir(scene, observed, spread, model, electronics, sensors, outside,
     phi = np.pi * (1 + 5**0.5) * i
     grid = np.stack([np.sqrt(1 - z**2) * np.cos(phi), np.sqrt(1 - z**2) * np.sin(phi), z], -1)
     m = scene.sun.shape[0]
-    count = ROBUST_NADIRS * (1 + len(temperatures))
+    count = ROBUST_NADIRS * (1 + len(earths))
     sun = np.tile(scene.sun, (count, 1))
-    directions = np.repeat(np.tile(grid, (1 + len(temperatures), 1)), m, axis=0)
+    directions = np.repeat(np.tile(grid, (1 + len(earths), 1)), m, axis=0)
     nadir = _apart(directions, sun, outside)
     if dark is not None:
         behind = np.tile(dark, count)[:, None]
         nadir = np.where(behind, directions, nadir)
         sun = np.where(behind, nadir, sun)
-    temperature = np.concatenate([np.tile(scene.earth_temperature_K, ROBUST_NADIRS)]
-                                 + [np.full(ROBUST_NADIRS * m, float(t)) for t in temperatures])
-    tiled = Scene._trusted(sun=sun, nadir=nadir, earth_temperature_K=temperature,
-                           **{name: np.tile(getattr(scene, name), count) for name in ("altitude_km", "albedo")})
+    albedo, temperature = (np.concatenate([np.tile(getattr(scene, name), ROBUST_NADIRS)]
+                                          + [np.full(ROBUST_NADIRS * m, float(e[k])) for e in earths])
+                           for k, name in enumerate(("albedo", "earth_temperature_K")))
+    tiled = Scene._trusted(sun=sun, nadir=nadir, albedo=albedo, earth_temperature_K=temperature,
+                           altitude_km=np.tile(scene.altitude_km, count))
     residual = np.tile(observed, (count, 1)) - likelihood.predicted_measured(tiled, model, electronics,
                                                                              sensors=sensors)
     capped = np.minimum(residual**2 / np.tile(spread, (count, 1)), ROBUST_CAP).reshape(count, m, -1)
@@ -997,7 +1052,8 @@ def _robust_nadir(scene, observed, spread, model, electronics, sensors, outside,
         least.append(kept[best, np.arange(m)])
         best = best * m + np.arange(m)
         out.append(Scene._trusted(**{**{name: getattr(scene, name) for name in _FIELDS}, "sun": sun[best],
-                                     "nadir": nadir[best], "earth_temperature_K": temperature[best]}))
+                                     "nadir": nadir[best], "albedo": albedo[best],
+                                     "earth_temperature_K": temperature[best]}))
     return (out, np.array(least[1:])) if without else out[0]
 
 

@@ -344,21 +344,24 @@ def test_rings_rule_is_accurate_to_the_noise(cap_reference):
                                1361.0 * 0.30 / np.pi * kernels[0, 0], rtol=1e-12)
 
 
-def test_rings_rule_with_the_photodiodes_responses(rng):
-    # cos^n responses vanish as a power at the face's horizon: measured against a fine split rule (8 x 8 nodes,
-    # itself within 1e-4 % of 12 x 12) per face and kernel 0.1 % median and 0.6 % worst, 0.006 % and 0.15 % with
-    # (4, 5, 8) nodes; the tolerances are what it reaches, on 120 random scenes.
+def test_rings_rule_with_the_detectors_responses(rng):
+    # Against a fine split rule (8 x 8 nodes, itself within 1e-4 % of 12 x 12 for the photodiodes) per face, on 120
+    # random scenes; the tolerances are what it reaches (median, worst). The photodiodes' cos^n vanish as a power at
+    # the face's horizon: albedo 0.05 % and 0.5 %, disk 0.01 % and 0.03 %. The thermopile's disk (its Earth
+    # infrared) 0.36 % and 1.3 %; its albedo (0.5 % of its Earth signal) is several per cent off and not held here.
     sun, nadir = random_unit_vectors(rng, 120), random_unit_vectors(rng, 120)
     altitude = rng.uniform(400.0, 800.0, 120)
-    table = earth.response_table([det.EPD365.angular_response, det.BPW21.angular_response], size=65536)
+    table = earth.response_table([det.EPD365.angular_response, det.BPW21.angular_response,
+                                  det.TPS230.angular_response], size=65536)
     fine = earth.cap_integrals(sun, nadir, altitude, table, nodes=(8, 8), rule="split")
-    for nodes, median, worst in ((None, 1.5e-3, 8e-3), ((4, 5, 8), 1e-4, 2e-3)):
-        rings = earth.cap_integrals(sun, nadir, altitude, table, nodes=nodes, rule="rings")
-        seen = fine > 1e-3 * np.pi
-        for k in range(2):  # the albedo and the Earth's disk, each
-            error = np.abs(rings[:, k] - fine[:, k])[seen[:, k]] / fine[:, k][seen[:, k]]
-            assert np.median(error) < median and error.max() < worst, (nodes, k, np.median(error), error.max())
-        assert np.all(rings[fine > 1e-9] > 0)
+    rings = earth.cap_integrals(sun, nadir, altitude, table, rule="rings")
+    seen = fine > 1e-3 * np.pi
+    tolerances = {(0, 0): (8e-4, 8e-3), (1, 0): (8e-4, 8e-3), (0, 1): (2e-4, 5e-4), (1, 1): (2e-4, 5e-4),
+                  (2, 1): (5e-3, 2e-2)}
+    for (d, k), (median, worst) in tolerances.items():
+        error = np.abs(rings[d, k] - fine[d, k])[seen[d, k]] / fine[d, k][seen[d, k]]
+        assert np.median(error) < median and error.max() < worst, (d, k, np.median(error), error.max())
+    assert np.all(rings[fine > 1e-9] > 0)
 
 
 def test_rings_rule_shapes_symmetry_and_errors(rng):

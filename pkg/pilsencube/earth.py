@@ -574,8 +574,9 @@ def face_kernels(cap, table, radiance_weights):
 
 
 #: Nodes of ``rule="rings"`` (:func:`cap_integrals`): Gauss-Legendre nodes on each piece of the radius (3 pieces
-#: for the albedo, 2 for the Earth's disk), on each of the two arcs of a ring's lit ground seen by the face (the
-#: two pieces of it, or one arc's halves) and on the face's arc of the disk: per face 12 x 6 + 8 x 4 = 104.
+#: for the albedo, 4 for the Earth's disk), on each of the two arcs of a ring's lit ground seen by the face (the
+#: two pieces of it, or one arc's halves) and on each of the two pieces of the half of the face's arc of the disk
+#: (cut where the response falls to half): per face 12 x 6 + 16 x 8 = 200.
 RING_CAP_NODES = (4, 3, 4)
 
 _GATHER_TABLES = {}
@@ -597,6 +598,17 @@ def _gather_table(table):
         _GATHER_TABLES.clear()
     _GATHER_TABLES[id(table)] = (table, items, width)
     return items, width
+
+
+def _half_response_cosine(table):
+    """The largest incidence cosine at which a column of ``table`` falls to half its normal-incidence value."""
+    hit = _GATHER_TABLES.get(("half", id(table)))
+    if hit is not None and hit[0] is table:
+        return hit[1]
+    below = table < 0.5 * table[-1]
+    value = float(np.max(np.sum(below, axis=0)) / (table.shape[0] - 1))
+    _GATHER_TABLES[("half", id(table))] = (table, value)
+    return value
 
 
 def _half_width(p, q):
@@ -715,16 +727,18 @@ def _ring_integrals(sun, nadir, altitude_km, table, nodes, normals=FACE_NORMALS,
                        (c.astype(f32), e.astype(f32), d.astype(f32)))
     if albedo_only:
         return np.moveaxis(albedo.astype(float).reshape(shape + (f, table.shape[1])), -1, 0)
-    # The Earth's disk: the face's arc alone, symmetric about psi - delta = 0.
-    eta, sin_eta, ring_w = _rings(face_lo, [face_cut], rho, n_radial)
+    # The Earth's disk: the face's arc alone, even in psi - delta: its half [0, alpha], cut where the response
+    # falls to half its peak (a narrow response's steep part gets nodes of its own), twice.
+    half_angle = np.arccos(_half_response_cosine(table))  # and where that cone is tangent to a ring
+    eta, sin_eta, ring_w = _rings(face_lo, [face_cut, np.abs(theta - half_angle), theta + half_angle], rho, n_radial)
     a, b = nz * np.cos(eta), nh * sin_eta
     alpha = _half_width(a, b)
-    width = 2 * alpha.astype(f32)
+    steep = np.minimum(_half_width(a - np.cos(half_angle), b), alpha)
+    start = np.stack([np.zeros_like(steep), steep]).astype(f32)[:, None]  # (2, 1, K, M)
+    width = np.stack([steep, alpha - steep]).astype(f32)[:, None]
     x, w = _gauss_legendre(n_view)
-    whole = alpha >= np.pi  # a whole ring: midpoints, exact for its low harmonics
-    psi = width * np.where(whole, (np.arange(n_view)[:, None, None] + 0.5) / n_view - 0.5,
-                           (x / 2)[:, None, None]).astype(f32)
-    weights = width * np.where(whole, 1.0 / n_view, (w / 2)[:, None, None]).astype(f32)
+    psi = start + width * ((x + 1) / 2).astype(f32)[:, None, None]  # (2, A, K, M)
+    weights = width * w.astype(f32)[:, None, None]  # 2 (both halves) x w / 2
     weights *= ring_w.astype(f32)
     view = _arc_sums(table, psi, weights, a.astype(f32), b.astype(f32))
     kernels = np.stack([albedo, view]).astype(float).reshape((2,) + shape + (f, table.shape[1]))
@@ -746,19 +760,19 @@ def cap_integrals(sun, nadir, altitude_km, table, nodes=None, rule="azimuthal"):
     ``rule="rings"`` (:data:`RING_CAP_NODES`) gives every face nodes of its own: on each ring of the cap (a
     fixed angle eta from nadir) the face's cosine n . d and the Sun's zenith cosine at the ground are both
     a + b cos(psi - psi0) in the ring's azimuth psi, so the arc the face sees, the lit arc and their
-    intersection (one arc or two) are closed forms, and the nodes sit on it (Gauss-Legendre; a whole ring:
-    two halves), where the integrand is smooth; the radius is cut where the face's horizon or the
-    terminator is tangent to a ring and each piece gets Gauss nodes in sqrt(rho - eta). The rings start
-    where the face and the lit ground start: no node is spent on unlit or hidden ground, and a lit sliver
-    always gets its own. For a cosine receiver against the reference: 0.0005 % (median) and 0.06 % (worst
-    lit face), never 0 on lit ground; the Earth's disk (index 1) within 0.06 % of
-    :func:`plate_sphere_view_factor` per face. Other responses are less smooth on an arc: the photodiodes'
-    cos^n (n 1.2-1.6) vanish as a power n at the face's horizon (against a fine split rule, per face: 0.05 %
-    median and 0.6 % worst of the albedo, 0.1 % and 0.2 % of the disk; 0.004 % and 0.15 % with
-    ``nodes=(4, 5, 8)``), and the thermopile's narrow response (50 % at 40 deg) needs many more nodes across
-    a wide arc than these (several per cent; 0.3 % median at ``(6, 6, 12)``): a rule for
-    cosine-like responses. It costs several times the azimuthal rule in numpy
-    (``benchmarks/cap_integral.py``), which is why :func:`pilsencube.simulate` does not use it.
+    intersection (one arc or two) are closed forms, and the nodes sit on it (Gauss-Legendre on two arcs: the
+    two pieces, or one arc's halves), where the integrand is smooth; the radius is cut where the face's
+    horizon or the terminator is tangent to a ring and each piece gets Gauss nodes in sqrt(rho - eta). The
+    rings start where the face and the lit ground start: no node is spent on unlit or hidden ground, and a lit
+    sliver always gets its own. The Earth's disk (index 1) is even about the face's azimuth: half its arc,
+    cut where the response falls to half its peak, with the rings also cut where that cone is tangent.
+    For a cosine receiver against the reference: 0.001 % (median) and 0.14 % (worst lit face), never 0 on
+    lit ground; the disk within 0.003 % of :func:`plate_sphere_view_factor` per face. Against a fine split
+    rule, per face: the photodiodes' cos^n (n 1.2-1.6, a power n at the face's horizon) 0.05 % (median) and
+    0.6 % (worst) of the albedo, 0.01 % and 0.03 % of the disk (0.004 % and 0.1 % of the albedo with
+    ``nodes=(4, 5, 8)``); the thermopile's narrow response (50 % at 40 deg) 0.4 % and 1.3 % of the disk,
+    and several per cent of its albedo (0.5 % of its Earth signal). It costs several times the azimuthal
+    rule in numpy (``benchmarks/cap_integral.py``), which is why :func:`pilsencube.simulate` does not use it.
 
     Parameters
     ----------
@@ -1187,7 +1201,7 @@ def albedo_irradiance_W_m2(sun, nadir, altitude_km, albedo=0.30, model="physical
     rule : {"azimuthal", "split", "rings"}
         The physical model's quadrature (:func:`cap_integrals`): ``"azimuthal"``, the forward model's
         (:func:`pilsencube.simulate`), ``"split"``, within 0.01 % (median) of the exact integral, or
-        ``"rings"``, within 0.001 % (median) and 0.1 % (worst face).
+        ``"rings"``, within 0.001 % (median) and 0.14 % (worst face).
 
     Returns
     -------
@@ -1230,4 +1244,7 @@ def albedo_irradiance_W_m2(sun, nadir, altitude_km, albedo=0.30, model="physical
     if model != "physical":
         raise ValueError(f"model must be 'physical' or 'uniform', got {model!r}")
     table = _cosine_table() if rule == "azimuthal" else _fine_cosine_table()
+    if rule == "rings":  # the albedo alone: the Earth's disk is not asked for
+        kernel = _ring_integrals(sun, nadir, altitude_km, table, RING_CAP_NODES, albedo_only=True)[0]
+        return s0 * albedo / np.pi * kernel
     return s0 * albedo / np.pi * cap_integrals(sun, nadir, altitude_km, table, rule=rule)[0, 0]

@@ -342,8 +342,8 @@ def cap_quadrature(sun, nadir, altitude_km, n_radial=None, n_azimuth=None, rule=
     Raises
     ------
     ValueError
-        If an altitude is not finite or outside (0, 1e6] km, ``rule`` is unknown, or ``lit_only`` is asked
-        of the azimuthal rule.
+        If an altitude is not finite or outside (0, 1e6] km, ``rule`` is unknown or ``"rings"`` (its nodes
+        are per face: :func:`cap_integrals`), or ``lit_only`` is asked of the azimuthal rule.
 
     Examples
     --------
@@ -912,7 +912,8 @@ def tabulate_cap_integrals(altitude_km, table, nodes=None, steps_deg=CAP_TABLE_S
     Raises
     ------
     ValueError
-        If ``steps_deg`` is not four finite positive angles, or the altitude is outside (0, 1e6] km.
+        If ``steps_deg`` is not four finite positive angles, ``rule`` is unknown, or the altitude is outside
+        (0, 1e6] km.
 
     Examples
     --------

@@ -138,15 +138,15 @@ class Calibration:
 
         The hardware's residual uncertainty after calibration, to give with the calibrated hardware:
         ``estimate(readings, method="ml", sensors=cal.sensors, tolerances=cal.tolerances)``. Per channel:
-        ``gain`` and ``tps_gain`` from :attr:`sigma`'s ``"scale"``, ``dark_A`` and ``tps_offset_V`` from its
+        ``gain`` and ``tps_gain`` from ``sigma``'s ``"scale"``, ``dark_A`` and ``tps_offset_V`` from its
         ``"offset"``, ``channel_alignment_deg`` from its ``"normal_deg"`` (over sqrt(2): per tangent axis);
         ``alignment_deg`` is 0 (every channel's normal was found on its own). A parameter the calibration
-        did not estimate keeps its prior rms (:attr:`prior_tolerances`; ``exponent`` and ``tempco_per_K``
+        did not estimate keeps its prior rms (``prior_tolerances``; ``exponent`` and ``tempco_per_K``
         always). The posterior's correlations between parameters are left out (diagonal).
 
         The common rotation of all normals is not in them. No reading sees it; the calibration defines
         the body frame as the sensors' mean frame (the rotation held at zero, :func:`common_rotation`), so
-        its uncertainty there is zero, and the Sun and nadir an estimate finds with :attr:`sensors` are
+        its uncertainty there is zero, and the Sun and nadir an estimate finds with ``sensors`` are
         in that frame: their 1-sigma covers the error against the truth turned into it. Against the
         structure's (mechanical) frame the sensors' unknown mean misalignment adds to every direction
         alike; it is the prior's, about ``alignment_deg / 2`` per axis for six faces, and only a

@@ -89,6 +89,8 @@ SYMMETRIES = np.array([np.diag(signs) @ np.eye(3)[list(order)] for order in iter
 SYMMETRIES.setflags(write=False)
 #: Mirrored starts: a fitted direction turned by each symmetry that moves it by less than this (deg).
 MIRROR_DEG = 30.0
+#: Of those, how many of each direction's nearest images are tried.
+MIRROR_STARTS = 2
 #: A mirrored start is fitted where its chi-square (noise only) is below this multiple of the first fit's
 #: (noise only) plus the test's limit: elsewhere the readings already tell the two apart.
 MIRROR_SCREEN = 3.0
@@ -704,11 +706,19 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
             here = _rows(begin, where)
             if free_here is held:
                 here = Scene._trusted(**{**{name: getattr(here, name) for name in _FIELDS}, "sun": here.nadir})
-            for _ in range(1 if tolerances is None else 2):  # the covariance again at the fit (first taken
-                # where the fault led)
-                here, *result = _group_fit(here, observed[rows[where]], whitening(rows[where], left_out[where], here),
-                                           model, electronics, free_here, iterations, corners, extra, sensors=told,
-                                           dropped=left_out[where])
+            here, *result = _group_fit(here, observed[rows[where]], whitening(rows[where], left_out[where], here),
+                                       model, electronics, free_here, iterations, corners, extra, sensors=told,
+                                       dropped=left_out[where])
+            # The covariance again at the fit (first taken where the fault led), where the fit may yet pass.
+            again = np.flatnonzero(result[0] <= HOPELESS * result[1]) if tolerances is not None else where[:0]
+            if again.size:
+                at, sub = _rows(here, again), rows[where[again]]
+                moved, *second = _group_fit(at, observed[sub], whitening(sub, left_out[where[again]], at), model,
+                                            electronics, free_here, iterations, corners, extra, sensors=told,
+                                            dropped=left_out[where[again]])
+                here = Scene._trusted(**{name: _put(getattr(here, name), again, getattr(moved, name))
+                                         for name in _FIELDS})
+                result = [_put(value, again, update) for value, update in zip(result, second)]
             for name in _FIELDS:
                 fitted[name][where] = getattr(here, name)
             for store, value in zip(rest, result):
@@ -864,20 +874,20 @@ def _mirror_ambiguity(fit, observed, sigma, whitening, dark, removed, free, outs
     """Other explanations of the readings near a mirror image of each fit; where one is as good, the 1-sigma
     widens to cover it (in place, on ``fit``).
 
-    A forward model may be nearly symmetric under a symmetry of the cube (the thesis's tables, whose
-    faces see the Earth alike whichever side of a face plane it lies): the Earth (or the Sun) mirrored
-    across a face plane, or turned a quarter about an axis, explains the readings as well, and a fit
-    that started on one side stays there, confident. For each consistent fit each direction (the Sun
-    only where the photodiodes see it) is turned by the :data:`SYMMETRIES` that move it by less than
-    :data:`MIRROR_DEG`; such a start is fitted where its chi-square (noise only) is below
-    :data:`MIRROR_SCREEN` times the fit's plus the test's limit (on the physical model almost none is:
-    its readings tell a mirror image apart), with the fit's weights and unknowns. Where such a fit
-    passes the chi-square test and lies farther than :data:`MIRROR_APART` sigma from the first (the Sun
-    or the Earth), the readings do not decide between them: the better of the two is kept and each
-    direction's 1-sigma becomes sqrt(sigma^2 + d^2), d its angle to the farthest such explanation (deg).
-    Widened rather than NaN: the truth is one of the explanations, and the direction is still known to
-    within d, which a user (an attitude filter) can use. ``dark``: (n,) the photodiodes show no Sun (the
-    Sun held behind the Earth, only nadir mirrored); ``whitening(rows, left_out, at)``: the weights.
+    A forward model may be nearly symmetric under a symmetry of the cube (the thesis's tables, whose faces
+    see the Earth alike whichever side of a face plane it lies): the Earth (or the Sun) mirrored across a
+    face plane, or turned a quarter about an axis, explains the readings as well, and a fit that started on
+    one side stays there, confident. For each consistent fit each direction (the Sun only where the
+    photodiodes see it) is turned by the :data:`MIRROR_STARTS` of the :data:`SYMMETRIES` that move it least,
+    where they move it by less than :data:`MIRROR_DEG`; such a start is fitted where its chi-square (noise
+    only) is below :data:`MIRROR_SCREEN` times the fit's plus the test's limit (on the physical model almost
+    none is: its readings tell a mirror image apart), with the fit's weights and unknowns. Where such a fit
+    passes the chi-square test and lies farther than :data:`MIRROR_APART` sigma from the first (the Sun or
+    the Earth), the readings do not decide between them: the better of the two is kept and each direction's
+    1-sigma becomes sqrt(sigma^2 + d^2), d its angle to the farthest such explanation (deg). Widened rather
+    than NaN: the truth is one of the explanations, and the direction is still known to within d, which a
+    user (an attitude filter) can use. ``dark``: (n,) the photodiodes show no Sun (the Sun held behind the
+    Earth, only nadir mirrored); ``whitening(rows, left_out, at)``: the weights.
     """
     ok = fit["cost"] <= fit["limit"]
     rows, starts = [], []
@@ -885,7 +895,12 @@ def _mirror_ambiguity(fit, observed, sigma, whitening, dark, removed, free, outs
         where = np.flatnonzero(ok & np.isfinite(fit[sigma_key]) & ((body == "nadir") | ~dark))
         v = fit[body][where]
         turned = np.einsum("gij,nj->ngi", SYMMETRIES, v)  # (m, 47, 3)
-        near = np.sum(turned * v[:, None], axis=-1) > np.cos(np.radians(MIRROR_DEG))
+        cosine = np.sum(turned * v[:, None], axis=-1)
+        # The MIRROR_STARTS nearest images of each direction, those within MIRROR_DEG.
+        nearest = np.argsort(-cosine, axis=-1, kind="stable")[:, :MIRROR_STARTS]
+        near = np.zeros(cosine.shape, dtype=bool)
+        np.put_along_axis(near, nearest, True, axis=-1)
+        near &= cosine > np.cos(np.radians(MIRROR_DEG))
         scene_of, which = np.nonzero(near)
         r = where[scene_of]
         candidate = turned[scene_of, which]
@@ -967,6 +982,9 @@ def _mirror_ambiguity(fit, observed, sigma, whitening, dark, removed, free, outs
 MAX_FAULTY = 2
 #: Of a scene's channels, those with the largest normalised residuals that are tried as the faulty one.
 FAULT_CANDIDATES = 3
+#: A candidate fit whose chi-square is above this many times its limit is not fitted again with the
+#: covariance taken at it (``tolerances``): it cannot pass, and the second fit cost as much as the first.
+HOPELESS = 10.0
 
 
 #: Two explanations of a scene's readings, each leaving out its own channels, whose chi-squares differ by less

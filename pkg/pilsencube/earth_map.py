@@ -18,7 +18,13 @@ on top of a map (a Gaussian random field on the sphere, of a given correlation l
 cloud fraction that brightens the albedo and lowers the OLR, a colder cloud top); and
 :class:`EarthMap` itself, from a user's own arrays (checked: shape, range, NaN). :func:`uniform_map`
 is today's uniform Earth as a map: it reproduces the uniform-Earth readings to the quadrature's
-accuracy.
+accuracy. A built cube reads a map too (``simulate(scene, earth_map=..., sensors=...)``).
+
+What an estimator that assumes a uniform Earth can be told of an unknown map: :class:`EarthSpread`, its
+statistics as a consider covariance (:func:`pilsencube.likelihood.earth_covariance`): the clouds'
+(:meth:`EarthSpread.of_clouds`), the climatology's large-scale variation (:meth:`EarthSpread.of_climatology`),
+their sum (independent spreads add), or an albedo gradient across the cap fitted with the directions
+(:meth:`EarthSpread.fitted_gradient`).
 
 The grid: ``n_lat`` rows from the south pole (-90 deg) to the north pole (+90 deg), equally
 spaced, both poles included; ``n_lon`` columns from longitude -180 deg eastwards, equally spaced,

@@ -23,8 +23,9 @@ samples it determines: ML reports NaN where its fit fails the chi-square test, a
 is most of them), with at most 5 % of the sunlit samples undetermined. The best: of the estimators that leave
 at most 5 % of the mapped orbit's sunlit samples without a Sun, the one with the smallest mapped Sun p95.
 
-Run: .venv/bin/python benchmarks/mapped_earth.py [STEP_S] [SEED]   (defaults 6.0 s, 1; prints a table, then
-JSON). Targets are reported, not asserted.
+Run: .venv/bin/python benchmarks/mapped_earth.py [STEP_S] [SEED[,SEED...]]   (defaults 6.0 s, 1; prints a
+table, then JSON, per seed; with several seeds a summary of the ML rows told a spread). Targets are reported,
+not asserted.
 """
 import json
 import sys
@@ -160,8 +161,27 @@ def report(result):
           f"{t['earth_coverage_3sigma_mapped'] or np.nan:.3f}")
 
 
+def summary(results):
+    """Per seed, the ML rows told a spread over the mapped Earth: Sun p95 / uniform p95, coverage, undetermined."""
+    print(f"{'seed':>4s} {'':22s} {'Sun p95 ratio':>13s} {'Sun 1sig':>8s} {'3sig':>5s} {'Earth 1sig':>10s} "
+          f"{'3sig':>5s} {'undet':>6s}")
+    for result in results:
+        for method, row in result["estimators"].items():
+            if method not in METHOD_OF:
+                continue
+            m, u = row["mapped"], row["uniform"]
+            print(f"{result['seed']:4d} {method:22s} {m['sun']['p95'] / u['sun']['p95']:13.2f} "
+                  f"{m['sun']['within_1sigma']:8.2f} {m['sun']['within_3sigma']:5.3f} "
+                  f"{m['earth']['within_1sigma']:10.2f} {m['earth']['within_3sigma']:5.3f} "
+                  f"{m['sun']['undetermined']:6.1%}")
+
+
 if __name__ == "__main__":
     args = sys.argv[1:]
-    out = main(float(args[0]) if args else 6.0, int(args[1]) if len(args) > 1 else 1)
-    report(out)
-    print(json.dumps(out, indent=1, default=float))
+    seeds = [int(seed) for seed in args[1].split(",")] if len(args) > 1 else [1]
+    outs = [main(float(args[0]) if args else 6.0, seed) for seed in seeds]
+    for out in outs:
+        report(out)
+        print(json.dumps(out, indent=1, default=float))
+    if len(outs) > 1:
+        summary(outs)

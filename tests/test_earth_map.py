@@ -495,3 +495,35 @@ def test_a_gradient_part_is_the_readings_change_over_a_plane():
     assert flat.gradient and flat.albedo_rms == em.FLAT_GRADIENT_ALBEDO
     np.testing.assert_allclose(likelihood.earth_covariance(scene, None, flat), (flat.albedo_rms / 0.2) ** 2 * cov,
                                rtol=1e-9)
+
+
+def test_ml_fitting_a_gradient_explains_an_albedo_that_changes_across_the_cap():
+    # An albedo linear in the ground point's position (0.30 + 0.15 p . e: a plane across every cap, up to 0.12 from
+    # one side of a 600-km cap to the other): ML fitting one albedo explains none of the lit scenes; told to
+    # fit a gradient too, it explains them all, the Sun and the Earth within a few hundredths of a degree
+    # and within 3 sigma.
+    from pilsencube import evaluate
+    from pilsencube.electronics import electronics_for
+    rng = np.random.default_rng(3)
+    n = 40
+    nadir = random_unit_vectors(rng, n)
+    across = random_unit_vectors(rng, n)
+    across -= np.sum(across * nadir, axis=-1, keepdims=True) * nadir
+    across /= np.linalg.norm(across, axis=-1, keepdims=True)
+    angle = np.radians(rng.uniform(120.0, 170.0, n))  # the Sun 120-170 deg from nadir: the ground below lit
+    scenes = pc.Scene(sun=np.cos(angle)[:, None] * nadir + np.sin(angle)[:, None] * across, nadir=nadir,
+                      earth_fixed=_random_rotations(n, rng))
+    lat, lon = (np.radians(a) for a in np.meshgrid(*em.map_grid(91, 180), indexing="ij"))
+    ground = np.stack([np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)], axis=-1)
+    plane = em.EarthMap(albedo=0.3 + 0.15 * ground @ np.array([0.6, 0.0, 0.8]),
+                        olr_W_m2=np.full(lat.shape, pc.constants.STEFAN_BOLTZMANN_W_M2_K4 * 288.0**4))
+    circuit = electronics_for(pc.simulate(evaluate.uniform_scenes(500, np.random.default_rng(1))))
+    readings = pc.simulate(scenes, earth_map=plane, noise=circuit, rng=np.random.default_rng(2))
+    fit = {"method": "ml", "altitude_km": 600.0, "electronics": circuit, "albedo": None, "earth_temperature_K": None}
+    assert np.mean(np.isfinite(pc.estimate(readings, **fit).sun_az)) < 0.2
+    found = pc.estimate(readings, **fit, earth_spread=em.EarthSpread.fitted_gradient())
+    sun = pc.geometry.angle_between_deg(found.sun_vector, scenes.sun)
+    earth = pc.geometry.angle_between_deg(found.earth_vector, scenes.nadir)
+    assert np.all(np.isfinite(sun)) and np.all(np.isfinite(earth))
+    assert np.percentile(sun, 95) < 0.05 and np.median(earth) < 0.1  # deg
+    assert np.mean(sun <= 3 * found.sun_sigma_deg) >= 0.9 and np.mean(earth <= 3 * found.earth_sigma_deg) >= 0.9

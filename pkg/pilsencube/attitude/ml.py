@@ -543,6 +543,17 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
     healthy cube at another nadir and Earth temperature explains is not seen at all
     (``benchmarks/real_cube.py`` counts both).
 
+    Mirrored explanations: every consistent fit is tried from the mirror images of its directions (the
+    cube's symmetries that move a direction least, within :data:`MIRROR_DEG`), where the readings do not
+    already rule them out. Where such a fit passes the test too and lies more than :data:`MIRROR_APART`
+    sigma away, the better fit is kept and its 1-sigmas widen to sqrt(sigma^2 + d^2), d the angle to the
+    other explanation, as for equally good faults: widened rather than NaN, since the truth is one of the
+    two and the direction is still known to within d (past :data:`UNDETERMINED_DEG`, NaN). The thesis's
+    tables need it (a face sees the Earth alike on either side of a face plane); on the physical model
+    almost no scene does. Where the thermopiles show no Earth (the thesis circuit) and the first fit
+    fails the test, nadir is searched on a grid (:data:`NADIR_GRID` directions, the albedo solved at each)
+    at the fitted Sun and the scene fitted again from the best point.
+
     References
     ----------
     Kay 1993, ch. 3 (the Cramér-Rao bound, the Fisher information) and ch. 7 (maximum likelihood);

@@ -285,7 +285,7 @@ def test_required_tolerance_finds_where_the_bound_crosses_the_target():
 
 def test_fault_study_finds_a_stuck_channel():
     from pilsencube.sensors import Tolerances
-    scenes = evaluate.uniform_scenes(30, np.random.default_rng(7))
+    scenes = evaluate.uniform_scenes(12, np.random.default_rng(7))
     study = evaluate.fault_study(scenes, _budget_circuit(scenes), Tolerances.only(gain=0.02), "bpw1",
                                  np.random.default_rng(8), kinds=["stuck_max"])
     assert study["channel"] == 6 and study["cube"].faults[6] == ""

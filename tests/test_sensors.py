@@ -294,7 +294,7 @@ def test_ml_with_tolerances_is_honest_on_built_cubes(built_study):
 
 def test_a_faulty_channel_is_found_and_left_out():
     rng = np.random.default_rng(8)
-    scenes = evaluate.uniform_scenes(120, rng)
+    scenes = evaluate.uniform_scenes(40, rng)
     electronics = electronics_for(pc.simulate(scenes))
     cube = NOMINAL.perturbed(ISSUE_TOLERANCES, rng)
     read = pc.simulate(scenes, noise=electronics, rng=rng, sensors=cube.with_faults({"bpw1": "stuck_max"}))

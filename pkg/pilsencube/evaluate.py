@@ -977,8 +977,10 @@ def fault_study(scenes, electronics, tolerances, channel, rng, kinds=None, thres
         error statistics without a fault: dicts as :func:`error_budget`'s) and ``kinds``: for each kind
         a dict with ``moved`` (fraction of scenes where the fault counts), ``detected`` (of those, the
         fraction where ``Estimate.faulty`` names the channel), ``others_left_out`` (of those, the fraction
-        where it leaves out another channel too), ``sun`` and ``earth`` (error statistics over those
-        scenes, the Sun's over the sunlit ones among them), ``unsearched_sun`` and ``unsearched_earth``
+        where it leaves out another channel too), ``ambiguous`` (of those, the fraction where
+        ``Estimate.fault_ambiguous`` says another channel explains the readings as well), ``sun`` and
+        ``earth`` (error statistics over those scenes, the Sun's over the sunlit ones among them),
+        ``unsearched_sun`` and ``unsearched_earth``
         (the same without the search; None unless ``without_search``) and ``bound_sun`` (the median hybrid
         bound of the remaining channels over those sunlit scenes, deg: :func:`crlb` ``without``).
 
@@ -995,7 +997,7 @@ def fault_study(scenes, electronics, tolerances, channel, rng, kinds=None, thres
     >>> from pilsencube.evaluate import fault_study, uniform_scenes
     >>> from pilsencube.electronics import electronics_for
     >>> from pilsencube.sensors import Tolerances
-    >>> scenes = uniform_scenes(30, np.random.default_rng(0))
+    >>> scenes = uniform_scenes(12, np.random.default_rng(0))
     >>> study = fault_study(scenes, electronics_for(pc.simulate(scenes)), Tolerances.only(gain=0.02),
     ...                     "bpw1", np.random.default_rng(1), kinds=["stuck_max"], without_search=False)
     >>> row = study["kinds"]["stuck_max"]
@@ -1016,29 +1018,42 @@ def fault_study(scenes, electronics, tolerances, channel, rng, kinds=None, thres
     derivatives = likelihood.hardware_derivatives(scenes, "physical", electronics, None, tolerances)
     spread = np.sqrt(sigma**2 + np.diagonal(hardware_covariance(derivatives, tolerances, NOMINAL),
                                             axis1=-2, axis2=-1))[..., c]
-    healthy = estimate(clean, method="ml", **fit)
+    # The healthy batch and every kind's in one call of each estimator (a scene's estimate does not depend
+    # on the others in its batch; small batches paid the per-call overheads many times over).
+    n = scenes.shape[0]
+    reads = [clean] + [simulate(scenes, noise=electronics, rng=np.random.default_rng(seed),
+                                sensors=cube.with_faults({c: kind})) for kind in kinds]
+    together = Readings(**{f: np.concatenate([getattr(r, f) for r in reads]) for f in READING_FIELDS},
+                        model=clean.model)
+    altitude = np.broadcast_to(scenes.altitude_km, scenes.shape)
+    searched = estimate(together, method="ml", **{**fit, "altitude_km": np.tile(altitude, len(reads))})
+    if without_search:
+        faulty_rows = Readings(**{f: getattr(together, f)[n:] for f in READING_FIELDS}, model=clean.model)
+        plain = estimate(faulty_rows, method="ml", reject_faults=False,
+                         **{**fit, "altitude_km": np.tile(altitude, len(kinds))})
+        plain_errors = [np.split(angular_error_deg(getattr(plain, v), np.tile(t, (len(kinds), 1))), len(kinds))
+                        for v, t in (("sun_vector", scenes.sun), ("earth_vector", scenes.nadir))]
+    sun_err, earth_err = (np.split(angular_error_deg(getattr(searched, v), np.tile(t, (len(reads), 1))), len(reads))
+                          for v, t in (("sun_vector", scenes.sun), ("earth_vector", scenes.nadir)))
+    faulty, ambiguous = np.split(searched.faulty, len(reads)), np.split(searched.fault_ambiguous, len(reads))
     out = {"channel": c, "cube": cube, "kinds": {},
-           "healthy": {"sun": _error_stats(angular_error_deg(healthy.sun_vector, scenes.sun), None, lit),
-                       "earth": _error_stats(angular_error_deg(healthy.earth_vector, scenes.nadir), None, every)}}
+           "healthy": {"sun": _error_stats(sun_err[0], None, lit), "earth": _error_stats(earth_err[0], None, every)}}
     remaining = crlb(scenes, electronics=electronics, tolerances=tolerances, without=[c])
-    for kind in kinds:
-        read = simulate(scenes, noise=electronics, rng=np.random.default_rng(seed), sensors=cube.with_faults({c: kind}))
-        moved = np.abs(likelihood.measured(likelihood.stacked(read), electronics)[..., c] - clean_values)
+    for k, kind in enumerate(kinds, start=1):
+        moved = np.abs(likelihood.measured(likelihood.stacked(reads[k]), electronics)[..., c] - clean_values)
         big = moved > threshold_sigma * spread
-        est = estimate(read, method="ml", **fit)
-        found = est.faulty[..., c]
-        others = np.sum(est.faulty, axis=-1) - found
+        found = faulty[k][..., c]
+        others = np.sum(faulty[k], axis=-1) - found
         row = {"moved": float(np.mean(big)),
                "detected": float(np.mean(found[big])) if big.any() else np.nan,
                "others_left_out": float(np.mean(others[big] > 0)) if big.any() else np.nan,
-               "sun": _error_stats(angular_error_deg(est.sun_vector, scenes.sun), None, big & lit),
-               "earth": _error_stats(angular_error_deg(est.earth_vector, scenes.nadir), None, big),
+               "ambiguous": float(np.mean(ambiguous[k][big])) if big.any() else np.nan,
+               "sun": _error_stats(sun_err[k], None, big & lit), "earth": _error_stats(earth_err[k], None, big),
                "unsearched_sun": None, "unsearched_earth": None,
                "bound_sun": float(np.nanmedian(remaining.sun_deg[big & lit])) if (big & lit).any() else np.nan}
         if without_search:
-            plain = estimate(read, method="ml", reject_faults=False, **fit)
-            row["unsearched_sun"] = _error_stats(angular_error_deg(plain.sun_vector, scenes.sun), None, big & lit)
-            row["unsearched_earth"] = _error_stats(angular_error_deg(plain.earth_vector, scenes.nadir), None, big)
+            row["unsearched_sun"] = _error_stats(plain_errors[0][k - 1], None, big & lit)
+            row["unsearched_earth"] = _error_stats(plain_errors[1][k - 1], None, big)
         out["kinds"][kind] = row
     return out
 

@@ -752,12 +752,14 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
         suns = []
 
         def variance_at(scene):
-            """Each reading's variance at ``scene``: noise and hardware (not ``spread``: the Earth's)."""
+            """Each reading's variance at ``scene`` (one or more copies of the rows ``bad``, one after another):
+            noise and hardware (not ``spread``: the Earth's)."""
+            noise = np.tile(sigma[bad] ** 2, (scene.shape[0] // bad.size, 1))
             if tolerances is None:
-                return sigma[bad] ** 2
+                return noise
             derivatives = likelihood.hardware_derivatives(scene, model, electronics, told, tolerances)
-            return sigma[bad] ** 2 + np.diagonal(hardware_covariance(derivatives, tolerances, told or NOMINAL),
-                                                 axis1=-2, axis2=-1)
+            return noise + np.diagonal(hardware_covariance(derivatives, tolerances, told or NOMINAL), axis1=-2,
+                                       axis2=-1)
         variance = variance_at(start)
         # A thermopile's fault moves nadir: nadir from a grid, the Sun as fitted, by a cost that no single
         # channel can dominate (each squared normalised residual capped at ROBUST_CAP).
@@ -772,12 +774,16 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
             seen = Scene(sun=sun, nadir=np.where(lit, _apart(nadir, sun, outside), nadir), altitude_km=altitude_km,
                          albedo=float(start_albedo), earth_temperature_K=float(start_temperature))
             suns.append(seen)
-        for seen in suns + [robust]:
-            # Each reading's distance in its spread where that start predicts it (at the fit a channel the
-            # fault made bright has a wide spread, and one the fit left dark a narrow one).
-            far = np.abs(observed[bad] - likelihood.predicted_measured(seen, model, electronics, sensors=told))
-            far = far / np.sqrt(variance_at(seen))
-            candidates.append((np.argmax(np.where(removed[bad], -np.inf, far), axis=-1), seen))
+        # Each reading's distance in its spread where each start predicts it (at the fit a channel the fault
+        # made bright has a wide spread, and one the fit left dark a narrow one); the three starts in one batch.
+        every = Scene._trusted(**{name: np.concatenate([np.broadcast_to(v, seen.shape + np.shape(v)[1:]) for seen in
+                                                        suns + [robust] for v in [getattr(seen, name)]])
+                                  for name in _FIELDS})
+        far = np.abs(np.tile(observed[bad], (3, 1)) - likelihood.predicted_measured(every, model, electronics,
+                                                                                    sensors=told))
+        far = np.split(far / np.sqrt(variance_at(every)), 3)
+        for distance, seen in zip(far, suns + [robust]):
+            candidates.append((np.argmax(np.where(removed[bad], -np.inf, distance), axis=-1), seen))
         # Then, where no candidate explains the readings or the best leaves out a thermopile: the
         # FAULT_CANDIDATES thermopiles whose absence a grid of nadirs and Earth temperatures explains best,
         # each from the grid's best point without it (the Sun behind the Earth where the photodiodes are

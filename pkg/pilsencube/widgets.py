@@ -412,8 +412,15 @@ def explorer_experiment(explorer, **values):
     unknown = set(values) - set(explorer.controls)
     if unknown:
         raise ValueError(f"unknown controls {sorted(unknown)}; expected some of {sorted(explorer.controls)}")
-    for name, value in values.items():
-        explorer.controls[name].value = value
+    # Each change recomputes as a reader's would (the noise draws included); the figure, which depends on the
+    # last state alone, is drawn once at the end (a draw costs ~0.1 s, the recomputation a few ms).
+    explorer.draw = lambda: None
+    try:
+        for name, value in values.items():
+            explorer.controls[name].value = value
+    finally:
+        del explorer.draw
+    explorer.draw()
     e, s = explorer.estimate, explorer.scene
     errors = {body: float(angle_between_deg(est, true))
               for body, est, true in (("Sun", e.sun_vector, s.sun), ("Earth", e.earth_vector, s.nadir))}

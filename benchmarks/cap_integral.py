@@ -1,13 +1,14 @@
-"""The sunlit-cap integral (issue 21, item 1): accuracy of the three rules against the tests' reference, and cost.
+"""The sunlit-cap integral (issue 21, item 1): accuracy of the four rules against the tests' reference, and cost.
 
 Accuracy: the albedo irradiance of a uniform Lambertian Earth (albedo 0.30, 1361 W/m^2) on the cube's faces, as
-earth.cap_integrals gives it with a cosine receiver (azimuthal, split and rings rules) and as the estimators'
+earth.cap_integrals gives it with a cosine receiver (azimuthal, split, rings and closed rules) and as the estimators'
 tables give it (earth.interpolate_albedo_kernel on tables of the azimuthal and of the rings rule, with their
 build time and size), against tests/cap_reference.py's Sobol integral (2^20 points), over 3 altitudes x 19
 Sun-nadir angles (0-180 deg) x (aligned, random cube); lit faces of >= 1 W/m^2. The detectors' responses: each
 rule's kernels against a fine split rule (8 x 8 nodes) on 300 random scenes. Cost: the kernels of the forward
-model's three responses on 10 000 random scenes, in simulate's blocks, all rules in one run, and simulate itself
-(physical model: the default azimuthal rule).
+model's three responses on 10 000 random scenes, in simulate's blocks, all rules in one run (process time, the
+best of 5 interleaved runs: robust to a shared machine's load), and simulate itself (physical model: the default
+azimuthal rule).
 
 Run: .venv/bin/python benchmarks/cap_integral.py   (prints JSON; a few minutes, most of it the reference)
 """
@@ -26,12 +27,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 import cap_reference as ref  # noqa: E402
 
 
-def best_of(repeats, func):
+def best_of(repeats, func, clock=time.perf_counter):
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = clock()
         func()
-        times.append(time.perf_counter() - start)
+        times.append(clock() - start)
     return min(times)
 
 
@@ -55,7 +56,7 @@ def accuracy():
             k = altitude == a
             tabulated[rule][k] = earth.interpolate_albedo_kernel(cap_table, sun[k], nadir[k])[0]
     models = {rule: earth.cap_integrals(sun, nadir, altitude, table, rule=rule)[0, 0]
-              for rule in ("azimuthal", "split", "rings")}
+              for rule in ("azimuthal", "split", "rings", "closed")}
     models.update({f"tabulated ({rule})": kernels for rule, kernels in tabulated.items()})
     for rule, kernels in models.items():
         model = ref.irradiance_W_m2(kernels)
@@ -85,7 +86,7 @@ def detectors(n=300, seed=1):
     fine = earth.cap_integrals(sun, nadir, altitude, table, nodes=(8, 8), rule="split")
     rows = {}
     for name, rule, nodes in (("azimuthal", "azimuthal", None), ("split", "split", None), ("rings", "rings", None),
-                              ("rings (4, 4, 8)", "rings", (4, 4, 8))):
+                              ("rings (4, 4, 8)", "rings", (4, 4, 8)), ("closed", "closed", None)):
         kernels = earth.cap_integrals(sun, nadir, altitude, table, nodes=nodes, rule=rule)
         for d, detector in enumerate(("EPD", "BPW", "TPS")):
             for k, kernel in enumerate(("albedo", "earth_view")):
@@ -111,14 +112,18 @@ def cost(n=10_000, seed=0):
     scene = pc.Scene(sun=sun, nadir=nadir)
     pc.simulate(pc.Scene(sun=sun[:10], nadir=nadir[:10]))  # warm the caches
     # Interleaved, best of 5 each: the ratio in one run, robust to a shared machine's load.
-    runs = [(best_of(1, lambda: kernels("azimuthal")), best_of(1, lambda: kernels("split")),
-             best_of(1, lambda: kernels("rings")), best_of(1, lambda: pc.simulate(scene))) for _ in range(5)]
-    azimuthal, split, rings, simulate = np.min(runs, axis=0)
+    clock = time.process_time
+    runs = [(best_of(1, lambda: kernels("azimuthal"), clock), best_of(1, lambda: kernels("split"), clock),
+             best_of(1, lambda: kernels("rings"), clock), best_of(1, lambda: kernels("closed"), clock),
+             best_of(1, lambda: pc.simulate(scene), clock)) for _ in range(5)]
+    azimuthal, split, rings, closed, simulate = np.min(runs, axis=0)
     return {"scenes": n, "azimuthal_us_per_scene": azimuthal / n * 1e6, "split_us_per_scene": split / n * 1e6,
-            "rings_us_per_scene": rings / n * 1e6, "split_over_azimuthal": split / azimuthal,
-            "rings_over_azimuthal": rings / azimuthal, "simulate_us_per_scene": simulate / n * 1e6,
+            "rings_us_per_scene": rings / n * 1e6, "closed_us_per_scene": closed / n * 1e6,
+            "split_over_azimuthal": split / azimuthal, "rings_over_azimuthal": rings / azimuthal,
+            "closed_over_azimuthal": closed / azimuthal, "simulate_us_per_scene": simulate / n * 1e6,
             "simulate_with_split_estimate_us_per_scene": (simulate - azimuthal + split) / n * 1e6,
-            "simulate_with_rings_estimate_us_per_scene": (simulate - azimuthal + rings) / n * 1e6}
+            "simulate_with_rings_estimate_us_per_scene": (simulate - azimuthal + rings) / n * 1e6,
+            "simulate_with_closed_estimate_us_per_scene": (simulate - azimuthal + closed) / n * 1e6}
 
 
 def main():

@@ -324,15 +324,17 @@ def test_split_rule_turns_with_the_cube(rng):
     np.testing.assert_allclose(turned[..., faces], base, rtol=1e-5, atol=1e-9)
 
 
-def test_rings_rule_is_accurate_to_the_noise(cap_reference):
+@pytest.mark.parametrize("rule, median, worst", [("rings", 2e-5, 1e-3), ("closed", 4e-6, 3e-4)])
+def test_rings_rule_is_accurate_to_the_noise(cap_reference, rule, median, worst):
     # Issue 21 item 1 with nodes per face (a cosine receiver): measured 0.0005 % median and 0.057 % worst lit face
-    # (>= 1 W/m^2) of the 54 scenes, never 0 where lit ground is seen; the tolerances are what it reaches.
+    # (>= 1 W/m^2) of the 54 scenes, never 0 where lit ground is seen; the tolerances are what it reaches. The
+    # closed rule (its azimuth exact): 0.0002 % and 0.015 %.
     sun, nadir, altitude, irradiance = cap_reference
     table = earth.response_table([lambda c: c], size=65536)
-    kernels = earth.cap_integrals(sun, nadir, altitude, table, rule="rings")
+    kernels = earth.cap_integrals(sun, nadir, altitude, table, rule=rule)
     error, model = _relative_errors(kernels[0, 0], irradiance)
     assert error.size >= 80
-    assert np.median(error) < 2e-5 and error.max() < 1e-3, (np.median(error), error.max())
+    assert np.median(error) < median and error.max() < worst, (np.median(error), error.max())
     assert np.all(model[irradiance > 1e-6] > 0)
     # The Earth's disk per face against the closed-form view factor (measured: 0.057 % worst).
     incidence = np.degrees(np.arccos(np.clip(nadir @ FACE_NORMALS.T, -1, 1)))
@@ -340,7 +342,7 @@ def test_rings_rule_is_accurate_to_the_noise(cap_reference):
     seen = view > 1e-3
     assert np.max(np.abs(kernels[0, 1] - view)[seen] / view[seen]) < 1e-3
     assert np.all(kernels[0, 1][view == 0.0] == 0.0)
-    np.testing.assert_allclose(earth.albedo_irradiance_W_m2(sun, nadir, altitude, rule="rings"),
+    np.testing.assert_allclose(earth.albedo_irradiance_W_m2(sun, nadir, altitude, rule=rule),
                                1361.0 * 0.30 / np.pi * kernels[0, 0], rtol=1e-12)
 
 
@@ -353,35 +355,44 @@ def test_rings_rule_with_the_detectors_responses(rng):
     altitude = rng.uniform(400.0, 800.0, 120)
     table = earth.response_table([det.EPD365.angular_response, det.BPW21.angular_response,
                                   det.TPS230.angular_response], size=65536)
+    # The closed rule (the azimuth exact, each response a polynomial of degree 8 in the cosine, fitted within 1e-3 of
+    # the peak for the photodiodes): their albedo 0.001-0.002 % and 0.07-0.09 %, disk 0.0005-0.001 % and 0.05-0.07 %;
+    # the thermopile's curve is no such polynomial (fitted within 2e-2): its disk 0.06 % but up to 5 % at grazing.
     fine = earth.cap_integrals(sun, nadir, altitude, table, nodes=(8, 8), rule="split")
-    rings = earth.cap_integrals(sun, nadir, altitude, table, rule="rings")
     seen = fine > 1e-3 * np.pi
-    tolerances = {(0, 0): (8e-4, 8e-3), (1, 0): (8e-4, 8e-3), (0, 1): (2e-4, 5e-4), (1, 1): (2e-4, 5e-4),
-                  (2, 1): (5e-3, 2e-2)}
-    for (d, k), (median, worst) in tolerances.items():
-        error = np.abs(rings[d, k] - fine[d, k])[seen[d, k]] / fine[d, k][seen[d, k]]
-        assert np.median(error) < median and error.max() < worst, (d, k, np.median(error), error.max())
-    assert np.all(rings[fine > 1e-9] > 0)
+    tolerances = {"rings": {(0, 0): (8e-4, 8e-3), (1, 0): (8e-4, 8e-3), (0, 1): (2e-4, 5e-4), (1, 1): (2e-4, 5e-4),
+                            (2, 1): (5e-3, 2e-2)},
+                  "closed": {(0, 0): (3e-5, 1.5e-3), (1, 0): (4e-5, 1.2e-3), (0, 1): (1e-5, 1e-3),
+                             (1, 1): (2e-5, 1.2e-3), (2, 1): (1.5e-3, 1e-1)}}
+    for rule, limits in tolerances.items():
+        rings = earth.cap_integrals(sun, nadir, altitude, table, rule=rule)
+        for (d, k), (median, worst) in limits.items():
+            error = np.abs(rings[d, k] - fine[d, k])[seen[d, k]] / fine[d, k][seen[d, k]]
+            assert np.median(error) < median and error.max() < worst, (rule, d, k, np.median(error), error.max())
+        assert np.all(rings[fine > 1e-9] > 0), rule
+    fit = (np.linspace(0.0, 1.0, table.shape[0])[:, None] ** np.arange(1, 9)) @ earth._response_polynomial(table, 8)
+    assert np.all(np.abs(fit - table)[:, :2].max(axis=0) < 1e-3)
 
 
-def test_rings_rule_shapes_symmetry_and_errors(rng):
+@pytest.mark.parametrize("rule", ["rings", "closed"])
+def test_rings_rule_shapes_symmetry_and_errors(rng, rule):
     sun = np.r_[random_unit_vectors(rng, 11), [[0.0, 0.0, 1.0]]]  # the last: the Sun at the zenith
     nadir = np.r_[random_unit_vectors(rng, 11), [[0.0, 0.0, -1.0]]]
     table = earth.response_table([lambda c: c, det.BPW21.angular_response])
-    kernels = earth.cap_integrals(sun.reshape(3, 4, 3), nadir.reshape(3, 4, 3), 600.0, table, rule="rings")
+    kernels = earth.cap_integrals(sun.reshape(3, 4, 3), nadir.reshape(3, 4, 3), 600.0, table, rule=rule)
     assert kernels.shape == (2, 2, 3, 4, 6) and np.all(np.isfinite(kernels))
-    one = earth.cap_integrals(sun[5], nadir[5], 600.0, table, rule="rings")
+    one = earth.cap_integrals(sun[5], nadir[5], 600.0, table, rule=rule)
     np.testing.assert_allclose(one, kernels[:, :, 1, 1], rtol=1e-6)
     # A rotation of the cube onto itself permutes the faces' kernels.
     turn = np.array([[0.0, -1.0, 0.0], [0.0, 0.0, 1.0], [-1.0, 0.0, 0.0]])
     faces = [int(np.argmax(FACE_NORMALS @ (turn @ n))) for n in FACE_NORMALS]
-    base = earth.cap_integrals(sun, nadir, np.full(12, 600.0), table, rule="rings")
-    turned = earth.cap_integrals(sun @ turn.T, nadir @ turn.T, np.full(12, 600.0), table, rule="rings")
+    base = earth.cap_integrals(sun, nadir, np.full(12, 600.0), table, rule=rule)
+    turned = earth.cap_integrals(sun @ turn.T, nadir @ turn.T, np.full(12, 600.0), table, rule=rule)
     np.testing.assert_allclose(turned[..., faces], base, rtol=1e-5, atol=1e-9)
-    empty = earth.cap_integrals(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0) + 600.0, table, rule="rings")
+    empty = earth.cap_integrals(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0) + 600.0, table, rule=rule)
     assert empty.shape == (2, 2, 0, 6)
     with pytest.raises(ValueError, match="per face"):
-        earth.cap_quadrature(sun, nadir, 600.0, rule="rings")
+        earth.cap_quadrature(sun, nadir, 600.0, rule=rule)
 
 
 def test_tabulated_rings_are_the_rings_rule_on_the_grid(rng):

@@ -363,8 +363,8 @@ def cap_quadrature(sun, nadir, altitude_km, n_radial=None, n_azimuth=None, rule=
         n_radial, n_azimuth = (SPLIT_CAP_NODES[0] if n_radial is None else n_radial,
                                SPLIT_CAP_NODES[1] if n_azimuth is None else n_azimuth)
         return _split_cap_quadrature(sun, nadir, altitude_km, n_radial, n_azimuth, lit_only, planes)
-    if rule == "rings":
-        raise ValueError("rule='rings' places nodes per face, not on the cap: use cap_integrals(..., rule='rings')")
+    if rule in ("rings", "closed"):
+        raise ValueError(f"rule={rule!r} places nodes per face, not on the cap: use cap_integrals(..., rule={rule!r})")
     if rule != "azimuthal":
         raise ValueError(f"rule must be 'azimuthal' or 'split', got {rule!r}")
     if lit_only:
@@ -664,10 +664,62 @@ def _arc_sums(table, psi, weights, a, b, light=None):
     return (weights @ response)[:, 0, :table.shape[1]]
 
 
-def _ring_integrals(sun, nadir, altitude_km, table, nodes, normals=FACE_NORMALS, albedo_only=False):
-    """:func:`cap_integrals`' ``rule="rings"`` for plates of ``normals`` (F, 3): (D, 2, ..., F), sr
-    ((D, ..., F), the albedo alone, with ``albedo_only``)."""
-    n_radial, n_arc, n_view = nodes
+#: Nodes of ``rule="closed"`` (:func:`cap_integrals`): Gauss-Legendre nodes on each piece of the radius (3 pieces
+#: for the albedo, 2 for the Earth's disk; per face 12 + 12 rings) and the degree of the polynomial in the incidence
+#: cosine fitted to each response (the azimuth is integrated in closed form: no azimuth nodes).
+CLOSED_CAP_NODES = (4, 6, 8)
+
+
+def _response_polynomial(table, degree):
+    """Least-squares coefficients (degree, D) of sum_k p_k mu^k, k = 1 ... degree, fitted to each column of
+    ``table`` on its rows (mu = i / K), weighted by 1 / sqrt(mu + 0.01) (grazing incidence, where a face sees
+    a sliver of the Earth, weighs more); cached per table. For the photodiodes' cos^n and degree 8 within
+    9e-4 of the peak response (the table's nearest-row lookup: 1e-3 at 2048 rows), for the thermopile's
+    pchip curve (50 % at 40 deg) only within 2e-2."""
+    key = ("poly", id(table), degree)
+    hit = _GATHER_TABLES.get(key)
+    if hit is not None and hit[0] is table:
+        return hit[1]
+    mu = np.linspace(0.0, 1.0, table.shape[0])
+    weight = 1.0 / np.sqrt(mu + 0.01)[:, None]
+    coefficients = np.linalg.lstsq(weight * mu[:, None] ** np.arange(1, degree + 1), weight * table, rcond=None)[0]
+    _GATHER_TABLES[key] = (table, coefficients)
+    return coefficients
+
+
+def _closed_arcs(lo, hi, a, b, degree, light=None):
+    """T_k, the integral of mu^k = (a + b cos psi)^k over the arcs [lo, hi] ((S, K, M), psi in the face's
+    frame), times c + e cos(psi + delta) with ``light`` = (c, e, delta) ((K, M) each), k = 1 ... degree:
+    (degree, K, M), summed over the S arcs. Recurrences in k with no division by b: with I_k the integral
+    of mu^k and C_k that of mu^k cos psi, I_k = a I_(k-1) + b C_(k-1) and, by parts, (k + 1) C_k =
+    [mu^k sin psi] + k (b I_(k-1) + a C_(k-1)); that of mu^k sin psi is -(cos hi - cos lo) E_k / (k + 1),
+    E_k = sum_j mu_hi^j mu_lo^(k-j) = mu_hi E_(k-1) + mu_lo^k."""
+    s_lo, s_hi, c_lo, c_hi = np.sin(lo), np.sin(hi), np.cos(lo), np.cos(hi)
+    mu_lo, mu_hi = a + b * c_lo, a + b * c_hi
+    i, c = np.sum(hi - lo, axis=0), np.sum(s_hi - s_lo, axis=0)  # a and b are the arcs' own: one sum
+    if light is not None:
+        centre, e, delta = light
+        ec, es = e * np.cos(delta), e * np.sin(delta)
+        d_cos, power_lo, sums = c_hi - c_lo, np.ones_like(mu_lo), np.ones_like(mu_lo)
+    out = np.empty((degree,) + np.shape(a))
+    for k in range(1, degree + 1):
+        s_lo *= mu_lo  # mu^k sin psi at both ends
+        s_hi *= mu_hi
+        i, c = a * i + b * c, (np.sum(s_hi - s_lo, axis=0) + k * (b * i + a * c)) / (k + 1)
+        if light is None:
+            out[k - 1] = i
+            continue
+        power_lo *= mu_lo
+        sums *= mu_hi
+        sums += power_lo
+        out[k - 1] = centre * i + ec * c + es * np.sum(d_cos * sums, axis=0) / (k + 1)
+    return out
+
+
+def _ring_integrals(sun, nadir, altitude_km, table, nodes, normals=FACE_NORMALS, albedo_only=False, closed=False):
+    """:func:`cap_integrals`' ``rule="rings"`` (``rule="closed"`` with ``closed``) for plates of ``normals``
+    (F, 3): (D, 2, ..., F), sr ((D, ..., F), the albedo alone, with ``albedo_only``)."""
+    n_radial, n_arc, n_view = nodes  # closed: radial nodes of the albedo, of the disk, the degree
     sun, nadir = np.broadcast_arrays(np.asarray(sun, float), np.asarray(nadir, float))
     altitude_km = np.asarray(altitude_km, dtype=float)
     shape = np.broadcast_shapes(sun.shape[:-1], altitude_km.shape)
@@ -713,6 +765,20 @@ def _ring_integrals(sun, nadir, altitude_km, table, nodes, normals=FACE_NORMALS,
     hi1 = np.where(face_full | lit_full, lo1, np.minimum(beta, d + wrap + alpha))
     lo0, hi0 = np.where(both, -np.pi, lo0), np.where(both, 0.0, hi0)  # a whole ring: two half rings
     lo1, hi1 = np.where(both, 0.0, lo1), np.where(both, np.pi, hi1)
+    if closed:
+        poly = _response_polynomial(table, n_view)
+        lo, hi = np.stack([lo0, lo1]) - d, np.stack([hi0, hi1]) - d
+        moments = _closed_arcs(lo, np.maximum(hi, lo), a, b, n_view, (c, e, d))
+        albedo = (moments * ring_w).sum(axis=1).T @ poly  # (M, D)
+        if albedo_only:
+            return np.moveaxis(np.maximum(albedo, 0.0).reshape(shape + (f, table.shape[1])), -1, 0)
+        eta, sin_eta, ring_w = _rings(face_lo, [face_cut], rho, n_arc)
+        a, b = nz * np.cos(eta), nh * sin_eta
+        alpha = _half_width(a, b)[None]
+        moments = _closed_arcs(-alpha, alpha, a, b, n_view)
+        view = (moments * ring_w).sum(axis=1).T @ poly
+        kernels = np.stack([albedo, view]).reshape((2,) + shape + (f, table.shape[1]))
+        return np.moveaxis(np.maximum(kernels, 0.0), -1, 0)  # a fit's ripple below 0 at grazing: none
     width0, width1 = np.maximum(hi0 - lo0, 0.0), np.maximum(hi1 - lo1, 0.0)
     # Two arcs of n_arc nodes each: the two pieces, or one arc's halves (no branch per node).
     two = width1 > 0.0
@@ -774,6 +840,17 @@ def cap_integrals(sun, nadir, altitude_km, table, nodes=None, rule="azimuthal"):
     and several per cent of its albedo (0.5 % of its Earth signal). It costs several times the azimuthal
     rule in numpy (``benchmarks/cap_integral.py``), which is why :func:`pilsencube.simulate` does not use it.
 
+    ``rule="closed"`` (:data:`CLOSED_CAP_NODES`) takes the rings rule's rings and arcs but no azimuth nodes:
+    each response is fitted once by a polynomial in the incidence cosine mu = n . d (degree 8, no constant
+    term), and on a ring mu and the Sun's cosine are both a + b cos of the azimuth, so mu^k times the Sun's
+    cosine is integrated over the arcs in closed form (recurrences in k). For a cosine receiver against the
+    reference: 0.0002 % (median) and 0.05 % (worst lit face), never 0 on lit ground. Against a fine split
+    rule, per face: the photodiodes' albedo 0.002 % (median) and 0.1 % (worst), their disk 0.001 % and
+    0.07 %. The thermopile's curve is no polynomial of low degree (the fit is off by up to 2 % of its peak):
+    0.06-0.08 % (median) of its albedo and disk, but up to 5 % on faces that see the Earth only at grazing
+    incidence. In numpy it costs about what the rings rule costs, 6-7 times the azimuthal rule
+    (``benchmarks/cap_integral.py``): :func:`pilsencube.simulate` does not use it either.
+
     Parameters
     ----------
     sun, nadir : ndarray, shape (..., 3)
@@ -786,9 +863,9 @@ def cap_integrals(sun, nadir, altitude_km, table, nodes=None, rule="azimuthal"):
         Nodes of the rule (:func:`cap_quadrature`'s ``n_radial``, ``n_azimuth``). Azimuthal: in cos(eta)
         and in azimuth, default :data:`CAP_NODES`; fewer are faster and coarser: (3, 8) costs about a third
         of the default and stays within ~0.4 % (median) of the brightest face. Rings: three numbers,
-        default :data:`RING_CAP_NODES`.
-    rule : {"azimuthal", "split", "rings"}
-        :func:`cap_quadrature`'s rule, or ``"rings"``, nodes per face (above).
+        default :data:`RING_CAP_NODES`; closed: three numbers, default :data:`CLOSED_CAP_NODES`.
+    rule : {"azimuthal", "split", "rings", "closed"}
+        :func:`cap_quadrature`'s rule, or ``"rings"`` or ``"closed"``, nodes per face (above).
 
     Returns
     -------
@@ -819,6 +896,9 @@ def cap_integrals(sun, nadir, altitude_km, table, nodes=None, rule="azimuthal"):
     """
     if rule == "rings":
         return _ring_integrals(sun, nadir, altitude_km, table, RING_CAP_NODES if nodes is None else tuple(nodes))
+    if rule == "closed":
+        return _ring_integrals(sun, nadir, altitude_km, table, CLOSED_CAP_NODES if nodes is None else tuple(nodes),
+                               closed=True)
     cap = cap_quadrature(sun, nadir, altitude_km, *((None, None) if nodes is None else nodes), rule=rule)
     return face_kernels(cap, table, [np.clip(cap.cos_solar_zenith, 0.0, None), np.ones_like(cap.weights_sr)])
 
@@ -1199,10 +1279,11 @@ def albedo_irradiance_W_m2(sun, nadir, altitude_km, albedo=0.30, model="physical
         The physical integral is :func:`cap_integrals`, the one :func:`pilsencube.simulate` uses.
     solar_constant_W_m2 : float, optional
         Solar irradiance at the Earth, W/m^2. Defaults to :data:`pilsencube.constants.SOLAR_CONSTANT_W_M2`.
-    rule : {"azimuthal", "split", "rings"}
+    rule : {"azimuthal", "split", "rings", "closed"}
         The physical model's quadrature (:func:`cap_integrals`): ``"azimuthal"``, the forward model's
-        (:func:`pilsencube.simulate`), ``"split"``, within 0.01 % (median) of the exact integral, or
-        ``"rings"``, within 0.001 % (median) and 0.14 % (worst face).
+        (:func:`pilsencube.simulate`), ``"split"``, within 0.01 % (median) of the exact integral,
+        ``"rings"``, within 0.001 % (median) and 0.14 % (worst face), or ``"closed"``, its azimuth in
+        closed form, within 0.0002 % (median) and 0.05 % (worst face).
 
     Returns
     -------
@@ -1245,7 +1326,8 @@ def albedo_irradiance_W_m2(sun, nadir, altitude_km, albedo=0.30, model="physical
     if model != "physical":
         raise ValueError(f"model must be 'physical' or 'uniform', got {model!r}")
     table = _cosine_table() if rule == "azimuthal" else _fine_cosine_table()
-    if rule == "rings":  # the albedo alone: the Earth's disk is not asked for
-        kernel = _ring_integrals(sun, nadir, altitude_km, table, RING_CAP_NODES, albedo_only=True)[0]
+    if rule in ("rings", "closed"):  # the albedo alone: the Earth's disk is not asked for
+        kernel = _ring_integrals(sun, nadir, altitude_km, table, RING_CAP_NODES if rule == "rings" else
+                                 CLOSED_CAP_NODES, albedo_only=True, closed=rule == "closed")[0]
         return s0 * albedo / np.pi * kernel
     return s0 * albedo / np.pi * cap_integrals(sun, nadir, altitude_km, table, rule=rule)[0, 0]

@@ -273,7 +273,7 @@ def test_mirrored_explanations_widen_sigma_on_thesis_model_readings(monkeypatch)
         return [np.mean(r[np.isfinite(r)] <= 3) for r in (sun, earth)]
 
     searched = pc.estimate(read, **told)
-    monkeypatch.setattr(ml, "_mirror_ambiguity", lambda *args: None)
+    monkeypatch.setattr(ml, "_mirror_ambiguity", lambda *args, **kwargs: None)
     unsearched = pc.estimate(read, **told)
     assert within_3_sigma(unsearched)[1] < 0.95, "the premise: confident Earths far off"
     assert min(within_3_sigma(searched)) >= 0.98

@@ -93,7 +93,7 @@ MIRROR_DEG = 30.0
 MIRROR_STARTS = 2
 #: A mirrored start is fitted where its chi-square (noise only) is below this multiple of the first fit's
 #: (noise only) plus the test's limit: elsewhere the readings already tell the two apart.
-MIRROR_SCREEN = 3.0
+MIRROR_SCREEN = 10.0
 #: Another explanation is far from the fit (an ambiguity) beyond this many of the fit's 1-sigma.
 MIRROR_APART = 3.0
 
@@ -862,7 +862,7 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
         _flag_equally_good(bad, tried, fit, removed, ambiguous, photodiodes_dark)
     # Mirrored explanations (the cube's symmetries near each fitted direction), where cheap and needed.
     _mirror_ambiguity(fit, observed, sigma, whitening, photodiodes_dark, removed, free, outside, model, electronics,
-                      iterations, told, altitude_km)
+                      iterations, told, altitude_km, plain=tolerances is None and map_spread is None)
     scene = Scene(sun=fit["sun"], nadir=fit["nadir"], altitude_km=altitude_km, albedo=fit["albedo"],
                   earth_temperature_K=fit["earth_temperature_K"])
     cost = fit["cost"]
@@ -887,7 +887,7 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
 
 
 def _mirror_ambiguity(fit, observed, sigma, whitening, dark, removed, free, outside, model, electronics, iterations,
-                      sensors, altitude_km):
+                      sensors, altitude_km, plain=False):
     """Other explanations of the readings near a mirror image of each fit; where one is as good, the 1-sigma
     widens to cover it (in place, on ``fit``).
 
@@ -904,7 +904,8 @@ def _mirror_ambiguity(fit, observed, sigma, whitening, dark, removed, free, outs
     1-sigma becomes sqrt(sigma^2 + d^2), d its angle to the farthest such explanation (deg). Widened rather
     than NaN: the truth is one of the explanations, and the direction is still known to within d, which a
     user (an attitude filter) can use. ``dark``: (n,) the photodiodes show no Sun (the Sun held behind the
-    Earth, only nadir mirrored); ``whitening(rows, left_out, at)``: the weights.
+    Earth, only nadir mirrored); ``whitening(rows, left_out, at)``: the weights; ``plain``: they are the
+    noise's alone (the fits' chi-squares are then the noise-only ones the screen compares).
     """
     ok = fit["cost"] <= fit["limit"]
     rows, starts = [], []
@@ -935,8 +936,9 @@ def _mirror_ambiguity(fit, observed, sigma, whitening, dark, removed, free, outs
     start = Scene._trusted(sun=np.concatenate([a for a, _ in starts]), nadir=np.concatenate([b for _, b in starts]),
                            altitude_km=np.broadcast_to(np.asarray(altitude_km, dtype=float), fit["cost"].shape)[rows],
                            albedo=fit["albedo"][rows], earth_temperature_K=fit["earth_temperature_K"][rows])
-    # The first fits' chi-square (noise only), each scene once, and the starts', in one forward-model call.
-    once = np.unique(rows)
+    # The first fits' chi-square (noise only), each scene once, and the starts', in one forward-model call;
+    # with the noise alone in the weights (``plain``) the fits' own chi-square is the first's.
+    once = np.array([], dtype=int) if plain else np.unique(rows)
     first = Scene._trusted(**{name: fit[name][once] if name != "altitude_km" else
                               np.broadcast_to(np.asarray(altitude_km, dtype=float), fit["cost"].shape)[once]
                               for name in _FIELDS})
@@ -945,7 +947,7 @@ def _mirror_ambiguity(fit, observed, sigma, whitening, dark, removed, free, outs
                                                                                   getattr(first, name)])
                                                              for name in _FIELDS}), model, electronics, sensors=sensors)
     screen = np.sum(((observed[every] - values) * np.where(removed[every], 0.0, 1.0 / sigma[every])) ** 2, axis=-1)
-    reference = np.zeros(fit["cost"].shape)
+    reference = fit["cost"].copy() if plain else np.zeros(fit["cost"].shape)
     reference[once] = screen[rows.size:]
     screen = screen[:rows.size]
     needed = screen <= MIRROR_SCREEN * (reference[rows] + fit["limit"][rows])

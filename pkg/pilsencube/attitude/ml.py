@@ -391,11 +391,11 @@ def _shadow_spread(scene, model, electronics, sensors):
     return np.moveaxis(values - values.mean(axis=0), 0, -1) / np.sqrt(SHADOW_SUNS)
 
 
-#: Nadirs of :func:`_nadir_grid` (a golden-angle spiral: ~14 deg apart), and how many times the scenes
-#: still unexplained start again from it (each time at the Sun of the fit before; a second round found the Sun in
-#: 546 rather than 527 of chapter 6's 688 sunlit scenes behind the thesis circuit, at twice the cost).
+#: Nadirs of :func:`_nadir_grid` (a golden-angle spiral: ~14 deg apart), and how many times the scenes still
+#: unexplained start again from it, at the fitted Sun and then at the vector estimate's (chapter 6's 688 sunlit
+#: scenes behind the thesis circuit: the Sun found in 527 after one round, 546 after two, 548 after three).
 NADIR_GRID = 200
-NADIR_ROUNDS = 1
+NADIR_ROUNDS = 2
 
 
 def _nadir_grid(scene, observed, weights, model, electronics, sensors, outside):
@@ -674,11 +674,14 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
         # a guess, and a fit from it most often ends in another basin: nadir from a grid scored by the
         # photodiodes' readings at the fitted Sun, the albedo solved at each grid point, fitted again.
         lost = others[(fit["cost"][others] > fit["limit"][others]) & no_earth[others]] if first else others[:0]
-        for _ in range(NADIR_ROUNDS):
+        for round_ in range(NADIR_ROUNDS):
             if lost.size == 0:
                 break
+            at = current(lost)
+            if round_ % 2:  # a fit whose Sun went astray: the grid at the vector estimate's Sun
+                at = Scene._trusted(**{**{name: getattr(at, name) for name in _FIELDS}, "sun": sun0[lost]})
             run(lost, free, corners=True, weights=plain,
-                begin=_nadir_grid(current(lost), observed[lost], plain[lost], model, electronics, told, outside))
+                begin=_nadir_grid(at, observed[lost], plain[lost], model, electronics, told, outside))
             lost = lost[fit["cost"][lost] > fit["limit"][lost]]
 
     # An unknown map, like the hardware's tolerances, enters the readings' covariance; a spread of zero is
@@ -796,8 +799,37 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
         best = {"excess": excess[bad].copy(), "left_out": removed[bad].copy(), "rest": [fit[k][bad].copy() for k in
                 ("cost", "limit", "sun_sigma", "earth_sigma")], "scene": {k: fit[k][bad].copy() for k in
                 ("sun", "nadir", "albedo", "earth_temperature_K")}}
+        pending = []  # candidates not yet fitted: (rows of bad, channels left out, start)
+
+        def flush():
+            """The pending candidates fitted in one batch (a scene's fit does not depend on the others in it),
+            then taken in their order: each scene keeps the fit that explains the rest best."""
+            if not pending:
+                return
+            every = Scene._trusted(**{name: np.concatenate([np.broadcast_to(v, b.shape + np.shape(v)[1:])
+                                                            for *_, b in pending for v in [getattr(b, name)]])
+                                      for name in _FIELDS})
+            scenes, results = refit(bad[np.concatenate([rows for rows, *_ in pending])], every,
+                                    np.concatenate([left_out for _, left_out, _ in pending]))
+            offset = 0
+            for rows, left_out, _ in pending:
+                part = slice(offset, offset + rows.size)
+                offset += rows.size
+                scene, rest = _rows(scenes, part), [value[part] for value in results]
+                tried.append((rows, left_out, scene.sun, scene.nadir, rest[0], rest[1]))
+                trial_excess = rest[0] - rest[1]
+                better = trial_excess < best["excess"][rows]
+                chosen = rows[better]
+                best["excess"][chosen] = trial_excess[better]
+                best["left_out"][chosen] = left_out[better]
+                for store, value in zip(best["rest"], rest):
+                    store[chosen] = value[better]
+                for name in best["scene"]:
+                    best["scene"][name][chosen] = getattr(scene, name)[better]
+            pending.clear()
         for number in range(len(candidates)):
             if number == late:
+                flush()
                 needed = np.flatnonzero((best["excess"] > 0)
                                         | np.any((best["left_out"] & ~removed[bad])[:, 2 * faces:], axis=-1))
                 if needed.size == 0:
@@ -843,17 +875,8 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
                     begin = _where(kind == k, _rows(seen, rows), begin)
             else:
                 begin = _rows(origin, rows)
-            scene, rest = refit(bad[rows], begin, left_out)
-            tried.append((rows, left_out, scene.sun, scene.nadir, rest[0], rest[1]))
-            trial_excess = rest[0] - rest[1]
-            better = trial_excess < best["excess"][rows]
-            chosen = rows[better]
-            best["excess"][chosen] = trial_excess[better]
-            best["left_out"][chosen] = left_out[better]
-            for store, value in zip(best["rest"], rest):
-                store[chosen] = value[better]
-            for name in best["scene"]:
-                best["scene"][name][chosen] = getattr(scene, name)[better]
+            pending.append((rows, left_out, begin))
+        flush()
         removed[bad] = best["left_out"]
         for name, value in best["scene"].items():
             fit[name][bad] = value

@@ -136,8 +136,18 @@ PROSE_JS = """() => {
 }"""
 
 
-@pytest.mark.parametrize("page_path", PAGES)
-def test_page_renders_cleanly(server, browser, page_path):
+@pytest.fixture(scope="module")
+def wide_view(server, browser):
+    """Each page loaded once at 1280 px for both tests that read it there: page path -> what they find.
+
+    test_page_renders_cleanly and test_code_and_tables_fit_the_column assert on the same load (a page's
+    load and MathJax typesetting is most of either test's time)."""
+    return functools.lru_cache(maxsize=None)(lambda page_path: _load_wide(browser, server, page_path))
+
+
+def _load_wide(browser, server, page_path):
+    """The page at 1280 px: ``problems`` (test_page_renders_cleanly's), ``wide`` (code blocks that scroll
+    sideways) and ``tables`` (TABLES_JS) for test_code_and_tables_fit_the_column."""
     page = _open(browser, server, page_path)
     errors = []
 
@@ -227,7 +237,19 @@ def test_page_renders_cleanly(server, browser, page_path):
         problems.append(f"local requests failed: {failed_local}")
     if errors:
         problems.append(f"console errors: {errors}")
+    wide = page.eval_on_selector_all("div.cell_input pre, .highlight pre", """els => els
+        .filter(e => e.offsetParent !== null && e.scrollWidth > e.clientWidth + 1)
+        .map(e => [e.scrollWidth, e.clientWidth,
+                   e.innerText.split('\\n').reduce((a, b) => a.length > b.length ? a : b)])""")
+    tables = page.evaluate(TABLES_JS)
+    body = page.inner_text("body")
     page.close()
+    return {"problems": problems, "wide": wide, "tables": tables, "images": len(images), "body": body}
+
+
+@pytest.mark.parametrize("page_path", PAGES)
+def test_page_renders_cleanly(wide_view, page_path):
+    problems = wide_view(page_path)["problems"]
     assert not problems, f"{page_path}:\n  " + "\n  ".join(problems)
 
 
@@ -253,15 +275,8 @@ TABLES_JS = """() => {
 
 
 @pytest.mark.parametrize("page_path", PAGES)
-def test_code_and_tables_fit_the_column(server, browser, page_path):
-    page = _open(browser, server, page_path, width=1280)
-    _goto(page, f"{server}/{page_path}")
-    wide = page.eval_on_selector_all("div.cell_input pre, .highlight pre", """els => els
-        .filter(e => e.offsetParent !== null && e.scrollWidth > e.clientWidth + 1)
-        .map(e => [e.scrollWidth, e.clientWidth,
-                   e.innerText.split('\\n').reduce((a, b) => a.length > b.length ? a : b)])""")
-    tables = page.evaluate(TABLES_JS)
-    page.close()
+def test_code_and_tables_fit_the_column(wide_view, page_path):
+    wide, tables = wide_view(page_path)["wide"], wide_view(page_path)["tables"]  # the load at 1280 px
     assert not wide, f"{page_path}: code scrolls sideways at 1280 px:\n  " + "\n  ".join(
         f"{scroll} > {client} px: {line.strip()[:100]}" for scroll, client, line in wide)
     wide_tables = [t for t in tables if t["scrollWidth"] > t["clientWidth"] + 1
@@ -299,15 +314,12 @@ def test_phone_width_has_no_sideways_scroll(server, browser, page_path):
             assert t["hint"], f"{page_path}: {t['head']!r} scrolls sideways with no line saying so"
 
 
-def test_chapters_have_figures(server, browser):
-    page = browser.new_page()
+def test_chapters_have_figures(wide_view):
+    # Read from the pages' load at 1280 px (wide_view), not loaded again.
     for chapter in ("notebooks/01_sources.html", "notebooks/02_detectors.html", "notebooks/03_noise.html",
                     "notebooks/04_principles.html", "notebooks/05_azimuth_elevation.html"):
-        page.goto(f"{server}/{chapter}", wait_until="load")
-        assert page.locator("img").count() >= 4, f"{chapter}: expected its figures"
-    page.goto(f"{server}/notebooks/reproduction.html", wait_until="load")
-    assert "C.1/EPD sun/0" in page.inner_text("body")
-    page.close()
+        assert wide_view(chapter)["images"] >= 4, f"{chapter}: expected its figures"
+    assert "C.1/EPD sun/0" in wide_view("notebooks/reproduction.html")["body"]
 
 
 def test_explorer_chapter_runs_without_a_kernel(server, browser):

@@ -115,19 +115,30 @@ def comparison(page):
     rows = [{k: (v[i].item() if hasattr(v[i], "item") else v[i]) for k, v in settings.items()}
             for i in range(N_SETTINGS)]
     js = page.evaluate("rows => document.querySelector('[data-pilsencube-explorer]').explorer.evaluateMany(rows)", rows)
+    return settings, js, _python_side()
+
+
+@functools.lru_cache(maxsize=None)
+def _python_side():
+    """The package's answers for random_settings(N_SETTINGS): the same for both sites, computed once."""
+    settings = random_settings(N_SETTINGS)
     scene, _ = body_scene(*(settings[k] for k in ("sun_az_deg", "sun_el_deg", "yaw_deg", "pitch_deg", "roll_deg",
                                                      "altitude_km")))
     py = {"sun": scene.sun, "nadir": scene.nadir, "epd_A": np.empty((N_SETTINGS, 6)),
           "bpw_A": np.empty((N_SETTINGS, 6)), "tps_C": np.empty((N_SETTINGS, 6)),
           "codes": {n: np.empty((N_SETTINGS, 6), int) for n in NAMES},
           "estimate": np.full((N_SETTINGS, 4), np.nan), "thresholds": [None] * N_SETTINGS}
+    quantizers = {}  # quantizers_for of each (model, altitude) once: the settings share ~180 altitudes
     for model in ("thesis", "physical"):
         rows_m = np.flatnonzero(settings["model"] == model)
         r = simulate(scene.reshape(-1)[rows_m] if False else _subset(scene, rows_m), model=model)
         for f in ("epd_A", "bpw_A", "tps_C"):
             py[f][rows_m] = getattr(r, f)
         for i, row in enumerate(rows_m):
-            q = quantizers_for(model, altitude_km=settings["altitude_km"][row])
+            key = (model, float(settings["altitude_km"][row]))
+            if key not in quantizers:
+                quantizers[key] = quantizers_for(model, altitude_km=settings["altitude_km"][row])
+            q = quantizers[key]
             py["thresholds"][row] = q
             one = Readings(epd_A=r.epd_A[i], bpw_A=r.bpw_A[i], tps_C=r.tps_C[i], model=model)
             codes = thesis_codes(one, q)[0]
@@ -139,7 +150,7 @@ def comparison(page):
                            model=model)
             e = estimate(sub, method=method, model=model, altitude_km=settings["altitude_km"][rows_mm])
             py["estimate"][rows_mm] = np.stack([e.sun_az, e.sun_el, e.earth_az, e.earth_el], -1)
-    return settings, js, py
+    return py
 
 
 def _subset(scene, rows):

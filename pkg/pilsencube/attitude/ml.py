@@ -700,7 +700,6 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
         solve(whitening(), first=False)
     if reject_faults is None:
         reject_faults = tolerances is not None
-    one_kind = _one_kind_starts(readings, model, assumed, model_curves(model, **assumed)) if reject_faults else None
     photodiodes_dark = ~np.isfinite(vector.sun_vector[:, 0])
 
     def refit(rows, begin, left_out):
@@ -753,6 +752,9 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
         ranked = _ranked_channels(start, observed[bad], whitening(bad), model, electronics, free, told)
         candidates = [(ranked[:, 0], None), (ranked[:, 1], None)]
         suns = []
+        # Each kind's own vector estimate, of the scenes searched only.
+        one_kind = _one_kind_starts(Readings(**{f: getattr(readings, f)[bad] for f in READING_FIELDS},
+                                             model=readings.model), model, assumed, model_curves(model, **assumed))
 
         def variance_at(scene):
             """Each reading's variance at ``scene`` (one or more copies of the rows ``bad``, one after another):
@@ -770,7 +772,7 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
         for kind in (0, 1):
             # That kind's Sun and nadir, the assumed albedo and temperature; where that kind sees no Sun,
             # the Sun behind the Earth (the fit cannot enter an eclipse).
-            sun, nadir = one_kind[kind][0][bad], one_kind[kind][1][bad]
+            sun, nadir = one_kind[kind]
             nadir = np.where(np.isfinite(nadir[:, :1]), nadir, start.nadir)
             lit = np.isfinite(sun[:, :1])
             sun = np.where(lit, sun, nadir)
@@ -837,7 +839,7 @@ def ml_estimate(readings, model="physical", altitude_km=600.0, albedo=None, eart
                 # The grid from the fit's Sun and from the BPWs' own (a thermopile's fault pulls the fitted Sun
                 # too, through the albedo it puts on the photodiodes), the better kept for each thermopile.
                 m = needed.size
-                own = np.where(np.isfinite(one_kind[1][0][bad[needed], :1]), suns[1].sun[needed], start.sun[needed])
+                own = np.where(np.isfinite(one_kind[1][0][needed, :1]), suns[1].sun[needed], start.sun[needed])
                 both = Scene._trusted(**{**{name: np.concatenate([getattr(start, name)[needed]] * 2)
                                             for name in _FIELDS}, "sun": np.concatenate([start.sun[needed], own])})
                 (_, *alone), least = _robust_nadir(both, np.tile(observed[bad[needed]], (2, 1)),

@@ -925,7 +925,8 @@ def _mirror_ambiguity(fit, observed, sigma, whitening, dark, removed, free, outs
     only) is below :data:`MIRROR_SCREEN` times the fit's plus the test's limit (on the physical model almost
     none is: its readings tell a mirror image apart), with the fit's weights and unknowns. Where such a fit
     passes the chi-square test and lies farther than :data:`MIRROR_APART` sigma from the first (the Sun or
-    the Earth), the readings do not decide between them: the better of the two is kept and each direction's
+    the Earth), the readings do not decide between them: the better of the two is kept (with the noise's
+    weights alone; with a consider covariance the first) and each direction's
     1-sigma becomes sqrt(sigma^2 + d^2), d its angle to the farthest such explanation (deg). Widened rather
     than NaN: the truth is one of the explanations, and the direction is still known to within d, which a
     user (an attitude filter) can use. ``dark``: (n,) the photodiodes show no Sun (the Sun held behind the
@@ -1001,10 +1002,12 @@ def _mirror_ambiguity(fit, observed, sigma, whitening, dark, removed, free, outs
     rows, cost = rows[far], cost[far]
     fitted = {name: value[far] for name, value in fitted.items()}
     angle = {body: value[far] for body, value in angle.items()}
-    # The better explanation kept (the lowest chi-square of each scene's), the other ones' distances from it.
+    # The better explanation kept (the lowest chi-square of each scene's), the other ones' distances from it;
+    # only where the weights are the noise's alone: a consider covariance (tolerances, a map) taken at each
+    # fit makes their chi-squares incomparable (on chapter 10's mapped Earth the switch cost the Sun's p95).
     best = np.full(fit["cost"].shape, np.inf)
     np.minimum.at(best, rows, cost)
-    switch = (cost == best[rows]) & (cost < fit["cost"][rows])
+    switch = (cost == best[rows]) & (cost < fit["cost"][rows]) & plain
     old = {body: fit[body][rows].copy() for body in ("sun", "nadir")}
     chosen = np.flatnonzero(switch)
     chosen = chosen[np.unique(rows[chosen], return_index=True)[1]]

@@ -175,6 +175,12 @@ def test_a_stuck_thermopile_is_named_not_the_one_opposite():
     assert np.mean(est.faulty[seen, 13]) >= 0.95, "the stuck thermopile (TPS 2) is named"
     assert np.mean(est.faulty[seen & scenes.eclipsed, 13]) >= 0.8, "in eclipse too"
     assert np.mean(est.faulty[seen, 15]) <= 0.05, "the one opposite (TPS 4) is not"
+    # Where another thermopile left out explains the readings as well, the estimate says so, and its widened
+    # 1-sigma covers the Earth.
+    flagged = est.fault_ambiguous
+    assert flagged.shape == (40,) and flagged[seen].any()
+    ratio = (evaluate.angular_error_deg(est.earth_vector, scenes.nadir) / est.earth_sigma_deg)[flagged]
+    assert np.all(ratio[np.isfinite(ratio)] <= 3)
 
 
 def test_a_channel_the_assumed_hardware_marks_faulty_is_left_out():

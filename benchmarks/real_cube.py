@@ -17,8 +17,9 @@ nominal hardware; "ml + tolerances" is told the tolerances too.
    calibrated frame (the truth turned by the common rotation) and, for the record, in the mechanical one.
 3. Faults: each kind on BPW 1 and on TPS 2 of a built cube, NF scenes: detected (Estimate.faulty names the
    channel) where the fault moves the reading by more than 10 sigma (sigma: the reading's rms under the
-   consider covariance, noise and hardware); the Sun error there against the hybrid bound of the
-   remaining channels (evaluate.crlb(without=...)).
+   consider covariance, noise and hardware); the scenes sorted into masked, equally good (the package's
+   Estimate.fault_ambiguous, or the oracle's criterion) and decidable; the Sun error there against the
+   hybrid bound of the remaining channels (evaluate.crlb(without=...)).
 4. Calibrated and told its own uncertainties: another built cube calibrated on one orbit as in 2, then ML told
    cal.sensors and cal.tolerances (the calibration's 1 sigma per channel) on N fresh readings of that cube: the
    Sun and Earth errors in the calibrated frame (the truth turned by the exact common rotation,

@@ -147,7 +147,8 @@ def wide_view(server, browser):
 
 def _load_wide(browser, server, page_path):
     """The page at 1280 px: ``problems`` (test_page_renders_cleanly's), ``wide`` (code blocks that scroll
-    sideways) and ``tables`` (TABLES_JS) for test_code_and_tables_fit_the_column."""
+    sideways) and ``tables`` (TABLES_JS) for test_code_and_tables_fit_the_column, ``images`` (how many
+    img elements) and ``body`` (the body's text) for test_chapters_have_figures."""
     page = _open(browser, server, page_path)
     errors = []
 

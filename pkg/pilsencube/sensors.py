@@ -34,7 +34,7 @@ Journal of Guidance, Control, and Dynamics 37 (6), 2014: RAX-2's photodiode scal
 alignments calibrated in flight (0.5 deg 1-sigma after calibration).
 """
 from dataclasses import dataclass, field, replace
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -319,6 +319,19 @@ def _channel_array(value, n, name, default):
             raise ValueError(f"{name} must be finite")
     out.setflags(write=False)
     return out
+
+
+@lru_cache(maxsize=8)
+def _kind_responses(size):
+    """The cosines k / size (k = 0..size) and each detector kind's datasheet response on them, (3, size + 1).
+
+    Shared by every :class:`SensorSet`: the many moved sets of the consider covariance's derivatives
+    and of a calibration's steps build their tables from these, not from the datasheet curves again."""
+    mu = np.linspace(0.0, 1.0, size + 1)
+    kinds = np.stack([det.DETECTORS[k].angular_response(mu) for k in CHANNEL_KINDS])
+    mu.setflags(write=False)
+    kinds.setflags(write=False)
+    return mu, kinds
 
 
 @dataclass(frozen=True, eq=False)
@@ -715,13 +728,12 @@ class SensorSet:
         """
         cache = self._tables
         if size not in cache:
-            mu = np.linspace(0.0, 1.0, size + 1)
-            kinds = [det.DETECTORS[k].angular_response(mu) for k in CHANNEL_KINDS]
-            with np.errstate(divide="ignore"):
-                log_mu = np.log(mu)
-            columns = [kinds[c // self.n_faces] * (np.exp(self.exponent[c] * log_mu) if self.exponent[c] else 1.0)
-                       for c in range(self.n_channels)]
-            table = np.stack(columns, axis=-1)
+            mu, kinds = _kind_responses(size)
+            table = np.repeat(kinds, self.n_faces, axis=0).T.copy()  # channel c is kind c // F
+            bent = np.flatnonzero(self.exponent)
+            if bent.size:
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    table[:, bent] *= np.exp(self.exponent[bent] * np.log(mu)[:, None])
             table[0] = 0.0
             table = table.astype(np.float32)
             table.setflags(write=False)

@@ -363,7 +363,7 @@ def _in_shadow(scene):
             > np.cos(angular_radius_rad(scene.altitude_km) - EDGE_MARGIN_RAD))
 
 
-#: Positions of the Sun in the shadow whose readings give :func:`_shadow_spread`.
+#: Positions of the Sun in the shadow whose readings give ``_shadow_spread``.
 SHADOW_SUNS = 8
 
 
@@ -391,7 +391,7 @@ def _shadow_spread(scene, model, electronics, sensors):
     return np.moveaxis(values - values.mean(axis=0), 0, -1) / np.sqrt(SHADOW_SUNS)
 
 
-#: Nadirs of :func:`_nadir_grid` (a golden-angle spiral: ~14 deg apart), and how many times the scenes still
+#: Nadirs of ``_nadir_grid`` (a golden-angle spiral: ~14 deg apart), and how many times the scenes still
 #: unexplained start again from it, at the fitted Sun and then at the vector estimate's (chapter 6's 688 sunlit
 #: scenes behind the thesis circuit: the Sun found in 527 after one round, 546 after two, 548 after three).
 NADIR_GRID = 200
